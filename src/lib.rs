@@ -1,0 +1,9 @@
+//! A hexacopter flight-dynamics model (Le & Nam, 2015, with the corrections of
+//! `docs/conventions.md`) packaged as an FMI 2.0 Co-Simulation FMU.
+//!
+//! Layers, each using only those below it:
+//! - [`model`]: the physics (rigid body, rotors, ground, RK4), no FMI, no controller.
+
+#![warn(missing_docs)]
+
+pub mod model;

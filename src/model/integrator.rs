@@ -1,0 +1,38 @@
+//! Classical fixed-step fourth-order Runge-Kutta.
+
+/// A state that can be combined linearly, as an explicit integrator needs.
+pub trait OdeState: Sized {
+    /// `self + h * k`.
+    fn add_scaled(&self, k: &Self, h: f64) -> Self;
+}
+
+/// One RK4 step of size `h` for the autonomous system ds/dt = f(s).
+pub fn rk4_step<S: OdeState>(s: &S, h: f64, f: impl Fn(&S) -> S) -> S {
+    let k1 = f(s);
+    let k2 = f(&s.add_scaled(&k1, 0.5 * h));
+    let k3 = f(&s.add_scaled(&k2, 0.5 * h));
+    let k4 = f(&s.add_scaled(&k3, h));
+    s.add_scaled(&k1, h / 6.0)
+        .add_scaled(&k2, h / 3.0)
+        .add_scaled(&k3, h / 3.0)
+        .add_scaled(&k4, h / 6.0)
+}
+
+/// Splits `duration` into sub-steps of `max_step`, only the last one shorter,
+/// and calls `step(h)` for each. A remainder within a relative 1e-9 of
+/// `max_step` is taken as a full step, and one within 1e-9 of zero is dropped,
+/// so that sums of rounded communication steps don't create sliver steps and
+/// advancing 1 s at once is bit-identical to 1000 advances of 1 ms.
+pub fn for_each_substep(duration: f64, max_step: f64, mut step: impl FnMut(f64)) {
+    const SNAP: f64 = 1e-9;
+    let mut remaining = duration;
+    while remaining > max_step * (1.0 + SNAP) {
+        step(max_step);
+        remaining -= max_step;
+    }
+    if (remaining - max_step).abs() <= SNAP * max_step {
+        step(max_step);
+    } else if remaining > SNAP * max_step {
+        step(remaining);
+    }
+}

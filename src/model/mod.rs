@@ -1,0 +1,16 @@
+//! Flight dynamics of the hexacopter (paper sections 2-3): no controller, no FMI.
+
+pub mod euler;
+pub mod ground;
+pub mod hexacopter;
+pub mod integrator;
+pub mod params;
+pub mod rigid_body;
+pub mod rotors;
+
+pub use euler::EulerAngles;
+pub use ground::Ground;
+pub use hexacopter::{Hexacopter, RotorSpeedError, DEFAULT_MAX_STEP};
+pub use params::{Airframe, ParamError, ParamWarning, DEFAULT_MOTOR_SPEED_MAX};
+pub use rigid_body::{RigidBodyState, STATE_COUNT};
+pub use rotors::{Allocation, Rotor, Wrench, HEXA_X, ROTOR_COUNT};

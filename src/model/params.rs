@@ -1,0 +1,222 @@
+//! Airframe parameters (paper Table 3, converted to SI) and their validation.
+
+use std::fmt;
+
+/// rad/s per rpm: the paper's coefficients are per rpm^2, ours per (rad/s)^2.
+const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
+
+/// Physical parameters of the airframe, SI units throughout.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Airframe {
+    /// Total mass m (kg).
+    pub mass: f64,
+    /// Gravitational acceleration g (m/s^2), acting along earth -z.
+    pub g: f64,
+    /// Distance l from the centre of gravity to each rotor hub (m).
+    pub arm_length: f64,
+    /// Thrust coefficient C_T of eq. (16), N/(rad/s)^2.
+    pub c_t: f64,
+    /// Rotor drag-torque coefficient C_tau of eq. (20), N m/(rad/s)^2.
+    pub c_tau: f64,
+    /// Principal moments of inertia (Jxx, Jyy, Jzz) of eq. (15), kg m^2.
+    pub inertia: [f64; 3],
+    /// Rotational inertia J_r of one rotor with its propeller (kg m^2).
+    pub rotor_inertia: f64,
+    /// Upper limit of every rotor speed (rad/s); commands are clamped to [0, limit].
+    pub motor_speed_max: f64,
+}
+
+impl Airframe {
+    /// The paper's Table 3 exactly as printed, including g = 9.98 m/s^2.
+    pub fn paper_table3() -> Self {
+        Self {
+            mass: 6.38,
+            g: 9.98,
+            arm_length: 0.3,
+            c_t: 1.4865e-6 / (RAD_S_PER_RPM * RAD_S_PER_RPM),
+            c_tau: 2.925e-7 / (RAD_S_PER_RPM * RAD_S_PER_RPM),
+            inertia: [0.14822, 0.053208, 0.29239],
+            rotor_inertia: 3.357e-5,
+            motor_speed_max: DEFAULT_MOTOR_SPEED_MAX,
+        }
+    }
+
+    /// Rotor speed (rad/s) at which six equal rotors carry the weight: sqrt(m g / (6 C_T)).
+    pub fn hover_speed(&self) -> f64 {
+        (self.mass * self.g / (6.0 * self.c_t)).sqrt()
+    }
+
+    /// Checks every parameter. Errors make the model unusable; warnings describe
+    /// values that are usable but physically implausible.
+    pub fn validate(&self) -> Result<Vec<ParamWarning>, ParamError> {
+        use ParamError::*;
+        let named = [
+            ("mass", self.mass),
+            ("g", self.g),
+            ("arm_length", self.arm_length),
+            ("C_T", self.c_t),
+            ("C_tau", self.c_tau),
+            ("Jxx", self.inertia[0]),
+            ("Jyy", self.inertia[1]),
+            ("Jzz", self.inertia[2]),
+            ("J_r", self.rotor_inertia),
+            ("motor_speed_max", self.motor_speed_max),
+        ];
+        if let Some(&(name, value)) = named.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(NotFinite { name, value });
+        }
+        let positive = |name: &'static str, value: f64| {
+            if value > 0.0 {
+                Ok(())
+            } else {
+                Err(NotPositive { name, value })
+            }
+        };
+        positive("mass", self.mass)?;
+        positive("Jxx", self.inertia[0])?;
+        positive("Jyy", self.inertia[1])?;
+        positive("Jzz", self.inertia[2])?;
+        positive("arm_length", self.arm_length)?;
+        positive("C_T", self.c_t)?;
+        positive("motor_speed_max", self.motor_speed_max)?;
+        let non_negative = |name: &'static str, value: f64| {
+            if value >= 0.0 {
+                Ok(())
+            } else {
+                Err(Negative { name, value })
+            }
+        };
+        non_negative("C_tau", self.c_tau)?;
+        non_negative("g", self.g)?;
+        non_negative("J_r", self.rotor_inertia)?;
+
+        let mut warnings = Vec::new();
+        let [a, b, c] = self.inertia;
+        for (name, big, s1, s2) in [("Jxx", a, b, c), ("Jyy", b, a, c), ("Jzz", c, a, b)] {
+            if big > s1 + s2 {
+                warnings.push(ParamWarning::InertiaTriangle {
+                    name,
+                    value: big,
+                    sum_of_others: s1 + s2,
+                });
+            }
+        }
+        if self.motor_speed_max <= self.hover_speed() {
+            warnings.push(ParamWarning::CannotHover {
+                motor_speed_max: self.motor_speed_max,
+                hover_speed: self.hover_speed(),
+            });
+        }
+        Ok(warnings)
+    }
+}
+
+/// Default rotor speed limit (rad/s): 1.6 x the hover speed of the paper's airframe
+/// (g = 9.81), i.e. a thrust-to-weight ratio of 1.6^2 = 2.56, typical of a
+/// hexacopter of this class. 1.6 x 277.4 rad/s = 443.9 rad/s, rounded to 444 (4240 rpm).
+pub const DEFAULT_MOTOR_SPEED_MAX: f64 = 444.0;
+
+impl Default for Airframe {
+    /// Table 3 with standard gravity g = 9.81 m/s^2 (the paper's 9.98 is likely a typo).
+    fn default() -> Self {
+        Self {
+            g: 9.81,
+            ..Self::paper_table3()
+        }
+    }
+}
+
+/// A parameter value that makes the model unusable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ParamError {
+    /// The value is NaN or infinite.
+    NotFinite {
+        /// Parameter name as in the FMU interface.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// The value must be strictly positive.
+    NotPositive {
+        /// Parameter name as in the FMU interface.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// The value must not be negative.
+    Negative {
+        /// Parameter name as in the FMU interface.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+}
+
+impl ParamError {
+    /// Name of the offending parameter.
+    pub fn name(&self) -> &'static str {
+        match *self {
+            Self::NotFinite { name, .. } | Self::NotPositive { name, .. } | Self::Negative { name, .. } => {
+                name
+            }
+        }
+    }
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::NotFinite { name, value } => write!(f, "parameter {name} = {value} is not finite"),
+            Self::NotPositive { name, value } => write!(f, "parameter {name} = {value} must be > 0"),
+            Self::Negative { name, value } => write!(f, "parameter {name} = {value} must be >= 0"),
+        }
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// A usable but physically implausible parameter set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ParamWarning {
+    /// One principal moment exceeds the sum of the other two, which no real mass
+    /// distribution can produce (the paper's Table 3 does this: Jzz > Jxx + Jyy).
+    InertiaTriangle {
+        /// The moment that is too large.
+        name: &'static str,
+        /// Its value (kg m^2).
+        value: f64,
+        /// Sum of the other two moments (kg m^2).
+        sum_of_others: f64,
+    },
+    /// The rotor speed limit is too low to carry the weight.
+    CannotHover {
+        /// The limit (rad/s).
+        motor_speed_max: f64,
+        /// Speed needed to hover (rad/s).
+        hover_speed: f64,
+    },
+}
+
+impl fmt::Display for ParamWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::InertiaTriangle {
+                name,
+                value,
+                sum_of_others,
+            } => write!(
+                f,
+                "parameter {name} = {value} kg.m2 exceeds the sum of the other two principal moments \
+                 ({sum_of_others} kg.m2): physically impossible, simulated as given"
+            ),
+            Self::CannotHover {
+                motor_speed_max,
+                hover_speed,
+            } => write!(
+                f,
+                "parameter motor_speed_max = {motor_speed_max} rad/s is below the hover speed \
+                 {hover_speed} rad/s: the vehicle cannot lift its weight"
+            ),
+        }
+    }
+}
