@@ -6,4 +6,7 @@
 
 #![warn(missing_docs)]
 
+pub mod fmi2;
 pub mod model;
+pub mod simulator;
+pub mod variables;

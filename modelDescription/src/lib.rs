@@ -1,1 +1,45 @@
-//! FMI 2.0 model description (filled by the FMU issue).
+//! Serde types for the FMI 2.0 model description (`modelDescription.xml`) and
+//! their rendering to XML with quick-xml.
+//!
+//! Field names are Rust-style; serde renames map them to the attribute and element
+//! names of the FMI 2.0 schema (`fmi2ModelDescription.xsd`). Optional attributes are
+//! `Option`s and are omitted when `None`, so the schema's defaults apply. Children are
+//! declared in the order the schema requires.
+//!
+//! ```
+//! use model_description::*;
+//!
+//! let md = FmiModelDescription {
+//!     co_simulation: Some(CoSimulation::new("demo")),
+//!     model_variables: ModelVariables {
+//!         variables: vec![ScalarVariable::new("time", 0, RealVariable::default())
+//!             .with_causality(Causality::Independent)
+//!             .with_variability(Variability::Continuous)],
+//!     },
+//!     ..FmiModelDescription::new("demo", "{00000000-0000-0000-0000-000000000000}")
+//! };
+//! let xml = to_xml(&md).unwrap();
+//! assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription"));
+//! ```
+
+#![warn(missing_docs)]
+
+mod model;
+mod render;
+mod structure;
+mod types;
+mod units;
+mod variables;
+
+pub use model::{
+    Category, CoSimulation, DefaultExperiment, FmiModelDescription, FmiVersion, LogCategories, ModelExchange,
+    VariableNamingConvention,
+};
+pub use render::{format_f64, to_xml, Error};
+pub use structure::{DependencyKind, ModelStructure, Unknown};
+pub use types::{EnumerationType, IntegerType, Item, RealType, SimpleType, SimpleTypeKind, TypeDefinitions};
+pub use units::{BaseUnit, DisplayUnit, Unit, UnitDefinitions};
+pub use variables::{
+    BooleanVariable, Causality, EnumerationVariable, Initial, IntegerVariable, ModelVariables, RealVariable,
+    ScalarVariable, StringVariable, Variability, VariableType,
+};

@@ -1,1 +1,90 @@
-fn main() {}
+//! Project automation, run as `cargo xtask <command>`:
+//! - `fmu`: build the release library and package `target/fmu/Hexacopter.fmu`
+//! - `simulate [scenario]`: build the FMU and run a paper scenario through fmpy
+//! - `test`: every test (Rust, then the FMU through fmpy, libcosimpy and C)
+//! - `bench`: the benchmarks and the C baseline
+
+mod documentation;
+mod fmu;
+mod header;
+mod python;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("fmu") => fmu::build().map(|path| println!("wrote {}", path.display())),
+        Some("simulate") => simulate(args.get(1).map(String::as_str)),
+        Some("test") => test(),
+        Some("bench") => bench(),
+        _ => Err("usage: cargo xtask fmu | simulate [scenario] | test | bench".to_string()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives in the workspace")
+        .to_path_buf()
+}
+
+/// Runs a command in the workspace root; fails unless it succeeds.
+pub fn run(command: &mut Command) -> Result<(), String> {
+    let status = command
+        .current_dir(root())
+        .status()
+        .map_err(|e| format!("{command:?}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{command:?} failed ({status})"))
+    }
+}
+
+fn cargo() -> Command {
+    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+}
+
+fn simulate(scenario: Option<&str>) -> Result<(), String> {
+    let fmu = fmu::build()?;
+    let python = python::venv()?;
+    let scenario = scenario.unwrap_or("section_4_2");
+    run(Command::new(python)
+        .arg("scripts/simulate.py")
+        .arg(scenario)
+        .arg("--fmu")
+        .arg(&fmu)
+        .arg("--out")
+        .arg(root().join("results")))
+}
+
+fn test() -> Result<(), String> {
+    run(cargo().args(["test", "--workspace", "--release"]))?;
+    let fmu = fmu::build()?;
+    let python = python::venv()?;
+    run(Command::new(python)
+        .args(["-m", "pytest", "tests/python", "-q", "-rs", "--fmu"])
+        .arg(&fmu))
+}
+
+fn bench() -> Result<(), String> {
+    run(cargo().args(["bench", "--bench", "physics_step"]))?;
+    run(Command::new("gcc").args([
+        "-O2",
+        "-o",
+        "target/rigid_body_rk4",
+        "../shared/bench/rigid_body_rk4.c",
+        "-lm",
+    ]))?;
+    run(&mut Command::new("target/rigid_body_rk4"))
+}

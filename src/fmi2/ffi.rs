@@ -1,0 +1,714 @@
+//! The exported `fmi2*` functions: turn C pointers into safe arguments, check
+//! the state, catch panics, and call into [`Instance`].
+
+#![allow(non_snake_case)]
+
+use std::ffi::{c_char, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use super::instance::{CallResult, Failure, Instance, Interface};
+use super::logger::{Category, Logger};
+use super::states::{Call, State};
+use super::types::fmi2Status::*;
+use super::types::*;
+use crate::simulator::Simulator;
+use crate::variables::{guid, Access, BaseType};
+
+type Model = Simulator;
+type Inst = Instance<Model>;
+
+fn error(message: impl Into<String>) -> Failure {
+    Failure {
+        status: fmi2Error,
+        message: message.into(),
+    }
+}
+
+/// Runs `body` on the instance behind `c` if `call` is legal in its state,
+/// logs a failure as "fmi2Xxx: reason", and turns a panic into fmi2Fatal.
+fn with_instance(c: fmi2Component, call: Call, body: impl FnOnce(&mut Inst) -> CallResult) -> fmi2Status {
+    let p = c as *mut Inst;
+    if p.is_null() {
+        return fmi2Error;
+    }
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: a non-null component is one this library returned from
+        // fmi2Instantiate and has not freed (the standard's contract).
+        let instance = unsafe { &mut *p };
+        instance.check_state(call)?;
+        body(instance)
+    }));
+    // SAFETY: as above; the closure's borrow has ended, also after a panic.
+    let instance = unsafe { &mut *p };
+    match outcome {
+        Ok(Ok(status)) => status,
+        Ok(Err(failure)) => {
+            instance
+                .logger
+                .log(failure.status, &format!("{}: {}", call.name(), failure.message));
+            failure.status
+        }
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            instance.state = State::Fatal;
+            instance.logger.log(
+                fmi2Fatal,
+                &format!("{}: internal error (panic: {what})", call.name()),
+            );
+            fmi2Fatal
+        }
+    }
+}
+
+/// A C array argument as a slice; NULL is accepted only for an empty array.
+///
+/// # Safety
+/// A non-null `ptr` must point to `n` valid elements.
+unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if ptr.is_null() {
+        return Err(error(format!("{what} is NULL but its length is {n}")));
+    }
+    Ok(std::slice::from_raw_parts(ptr, n))
+}
+
+/// Mutable counterpart of [`slice`].
+///
+/// # Safety
+/// A non-null `ptr` must point to `n` valid, writable elements.
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Failure> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if ptr.is_null() {
+        return Err(error(format!("{what} is NULL but its length is {n}")));
+    }
+    Ok(std::slice::from_raw_parts_mut(ptr, n))
+}
+
+/// A C string argument; NULL is an error.
+///
+/// # Safety
+/// A non-null `ptr` must point to a NUL-terminated string.
+unsafe fn string<'a>(ptr: *const c_char, what: &str) -> Result<&'a str, Failure> {
+    if ptr.is_null() {
+        return Err(error(format!("{what} is NULL")));
+    }
+    CStr::from_ptr(ptr)
+        .to_str()
+        .map_err(|_| error(format!("{what} is not valid UTF-8")))
+}
+
+/// A non-null out-pointer.
+///
+/// # Safety
+/// A non-null `ptr` must be valid for writes.
+unsafe fn out<'a, T>(ptr: *mut T, what: &str) -> Result<&'a mut T, Failure> {
+    ptr.as_mut().ok_or_else(|| error(format!("{what} is NULL")))
+}
+
+// ---------------------------------------------------------------- common
+
+/// fmi2GetTypesPlatform.
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// fmi2GetVersion.
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// fmi2Instantiate: checks the callbacks, the interface type and the GUID;
+/// returns NULL, with a logged reason where a logger exists, when it can't.
+///
+/// # Safety
+/// Pointer arguments must be NULL or valid as the standard describes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    _fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    let Some(functions) = functions.as_ref() else {
+        return std::ptr::null_mut();
+    };
+    if functions.logger.is_none() {
+        return std::ptr::null_mut();
+    }
+    let built = catch_unwind(AssertUnwindSafe(|| {
+        let name = string(instanceName, "instanceName").unwrap_or("");
+        let logger = Logger::new(
+            functions.logger,
+            functions.componentEnvironment,
+            name,
+            loggingOn != FMI2_FALSE,
+        );
+        let fail = |reason: String| {
+            logger.log(fmi2Error, &format!("fmi2Instantiate: {reason}"));
+            None
+        };
+        if name.is_empty() {
+            return fail("instanceName is NULL or empty".into());
+        }
+        let interface = match fmuType {
+            FMI2_CO_SIMULATION => Interface::CoSimulation,
+            FMI2_MODEL_EXCHANGE => return fail("Model Exchange is not supported by this FMU".into()),
+            other => {
+                return fail(format!(
+                    "fmuType = {other} is neither fmi2ModelExchange nor fmi2CoSimulation"
+                ))
+            }
+        };
+        let expected = guid::<Model>();
+        match string(fmuGUID, "fmuGUID") {
+            Ok(given) if given == expected => {}
+            Ok(given) => return fail(format!("fmuGUID {given} does not match this binary's {expected}")),
+            Err(e) => return fail(e.message),
+        }
+        let instance = Box::new(Inst::new(interface, logger));
+        instance.log_event(Call::Reset, "instantiated");
+        Some(instance)
+    }));
+    match built {
+        Ok(Some(instance)) => Box::into_raw(instance) as fmi2Component,
+        _ => std::ptr::null_mut(),
+    }
+}
+
+/// fmi2FreeInstance. Also frees an instance in state Fatal: its memory is
+/// intact (a panic unwinds cleanly), and refusing would leak it.
+///
+/// # Safety
+/// `c` must be NULL or an instance from fmi2Instantiate, not yet freed.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    if !c.is_null() {
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Inst))));
+    }
+}
+
+/// fmi2SetDebugLogging: with no categories, switches debug messages
+/// (logEvents, logAll) on or off; otherwise sets each named category.
+///
+/// # Safety
+/// `categories` must be NULL or point to `nCategories` strings.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    with_instance(c, Call::SetDebugLogging, |inst| {
+        let on = loggingOn != FMI2_FALSE;
+        if nCategories == 0 {
+            inst.logger.set_debug_logging(on);
+            return Ok(fmi2OK);
+        }
+        let names = slice(categories, nCategories, "categories")?;
+        let mut found = Vec::with_capacity(names.len());
+        for &name in names {
+            let name = string(name, "category name")?;
+            let category = Category::from_name(name).ok_or_else(|| {
+                let known: Vec<_> = Category::ALL.iter().map(|c| c.name()).collect();
+                error(format!(
+                    "unknown log category '{name}' (known: {})",
+                    known.join(", ")
+                ))
+            })?;
+            found.push(category);
+        }
+        for category in found {
+            inst.logger.set_category(category, on);
+        }
+        Ok(fmi2OK)
+    })
+}
+
+/// fmi2SetupExperiment.
+#[no_mangle]
+pub extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
+    with_instance(c, Call::SetupExperiment, |inst| {
+        let tolerance = (toleranceDefined != FMI2_FALSE).then_some(tolerance);
+        let stop = (stopTimeDefined != FMI2_FALSE).then_some(stopTime);
+        inst.setup_experiment(tolerance, startTime, stop)
+    })
+}
+
+/// fmi2EnterInitializationMode.
+#[no_mangle]
+pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    with_instance(c, Call::EnterInitializationMode, |inst| {
+        inst.enter_initialization_mode()
+    })
+}
+
+/// fmi2ExitInitializationMode: invalid parameters are reported here.
+#[no_mangle]
+pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    with_instance(c, Call::ExitInitializationMode, |inst| {
+        inst.exit_initialization_mode()
+    })
+}
+
+/// fmi2Terminate.
+#[no_mangle]
+pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    with_instance(c, Call::Terminate, |inst| inst.terminate())
+}
+
+/// fmi2Reset.
+#[no_mangle]
+pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    with_instance(c, Call::Reset, |inst| inst.reset())
+}
+
+// ---------------------------------------------------------------- values
+
+fn get_values<T>(
+    c: fmi2Component,
+    call: Call,
+    base: BaseType,
+    (vr, nvr, value): (*const fmi2ValueReference, usize, *mut T),
+    read: impl Fn(&Access<Model>, &Model) -> Option<T>,
+) -> fmi2Status {
+    with_instance(c, call, |inst| {
+        // SAFETY: the importer passes arrays of nvr elements (or NULL, refused).
+        let (vrs, values) = unsafe { (slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?) };
+        inst.get(base, vrs, values, read)
+    })
+}
+
+fn set_values<C: Copy, T: Copy + Into<f64> + std::fmt::Display>(
+    c: fmi2Component,
+    call: Call,
+    base: BaseType,
+    (vr, nvr, value): (*const fmi2ValueReference, usize, *const C),
+    convert: impl Fn(C) -> T,
+    write: impl Fn(&Access<Model>, &mut Model, T),
+) -> fmi2Status {
+    with_instance(c, call, |inst| {
+        // SAFETY: the importer passes arrays of nvr elements (or NULL, refused).
+        let (vrs, values) = unsafe { (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?) };
+        let values: Vec<T> = values.iter().map(|&v| convert(v)).collect();
+        inst.set(base, vrs, &values, write)
+    })
+}
+
+/// fmi2GetReal.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    get_values(
+        c,
+        Call::GetReal,
+        BaseType::Real,
+        (vr, nvr, value),
+        |access, model| match access {
+            Access::Real { get, .. } => Some(get(model)),
+            _ => None,
+        },
+    )
+}
+
+/// fmi2GetInteger.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    get_values(
+        c,
+        Call::GetInteger,
+        BaseType::Integer,
+        (vr, nvr, value),
+        |access, model| match access {
+            Access::Integer { get, .. } => Some(get(model)),
+            _ => None,
+        },
+    )
+}
+
+/// fmi2GetBoolean.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    get_values(
+        c,
+        Call::GetBoolean,
+        BaseType::Boolean,
+        (vr, nvr, value),
+        |access, model| match access {
+            Access::Boolean { get, .. } => Some(if get(model) { FMI2_TRUE } else { FMI2_FALSE }),
+            _ => None,
+        },
+    )
+}
+
+/// fmi2SetReal: rejects the whole call, storing nothing, if any value is invalid.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    set_values(
+        c,
+        Call::SetReal,
+        BaseType::Real,
+        (vr, nvr, value),
+        |v| v,
+        |access, model, x| {
+            if let Access::Real { set: Some(set), .. } = access {
+                set(model, x)
+            }
+        },
+    )
+}
+
+/// fmi2SetInteger: rejects the whole call, storing nothing, if any value is invalid.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    set_values(
+        c,
+        Call::SetInteger,
+        BaseType::Integer,
+        (vr, nvr, value),
+        |v| v,
+        |access, model, x| {
+            if let Access::Integer { set: Some(set), .. } = access {
+                set(model, x)
+            }
+        },
+    )
+}
+
+/// fmi2SetBoolean: rejects the whole call, storing nothing, if any value is invalid.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    set_values(
+        c,
+        Call::SetBoolean,
+        BaseType::Boolean,
+        (vr, nvr, value),
+        |v| v != FMI2_FALSE,
+        |access, model, x| {
+            if let Access::Boolean { set: Some(set), .. } = access {
+                set(model, x)
+            }
+        },
+    )
+}
+
+/// fmi2GetString: the model has no String variables, so any reference is unknown.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    with_instance(c, Call::GetString, |_| {
+        let vrs = slice(vr, nvr, "vr")?;
+        slice_mut(value, nvr, "value")?;
+        match vrs.first() {
+            Some(vr) => Err(error(format!("unknown String value reference {vr}"))),
+            None => Ok(fmi2OK),
+        }
+    })
+}
+
+/// fmi2SetString: the model has no String variables, so any reference is unknown.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    with_instance(c, Call::SetString, |_| {
+        let vrs = slice(vr, nvr, "vr")?;
+        slice(value, nvr, "value")?;
+        match vrs.first() {
+            Some(vr) => Err(error(format!("unknown String value reference {vr}"))),
+            None => Ok(fmi2OK),
+        }
+    })
+}
+
+// ---------------------------------------------------------------- not offered
+
+fn not_offered(c: fmi2Component, call: Call, flag: &str) -> fmi2Status {
+    with_instance(c, call, |_| {
+        Err(error(format!("not supported ({flag}=\"false\")")))
+    })
+}
+
+/// fmi2GetFMUstate: not offered (`canGetAndSetFMUstate="false"`); logs and returns fmi2Error.
+#[no_mangle]
+pub extern "C" fn fmi2GetFMUstate(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
+    not_offered(c, Call::GetFMUstate, "canGetAndSetFMUstate")
+}
+
+/// fmi2SetFMUstate: not offered (`canGetAndSetFMUstate="false"`); logs and returns fmi2Error.
+#[no_mangle]
+pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, _state: fmi2FMUstate) -> fmi2Status {
+    not_offered(c, Call::SetFMUstate, "canGetAndSetFMUstate")
+}
+
+/// fmi2FreeFMUstate: not offered (`canGetAndSetFMUstate="false"`); logs and returns fmi2Error.
+#[no_mangle]
+pub extern "C" fn fmi2FreeFMUstate(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
+    not_offered(c, Call::FreeFMUstate, "canGetAndSetFMUstate")
+}
+
+/// fmi2SerializedFMUstateSize: not offered (`canSerializeFMUstate="false"`); logs and returns fmi2Error.
+#[no_mangle]
+pub extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    _state: fmi2FMUstate,
+    _size: *mut usize,
+) -> fmi2Status {
+    not_offered(c, Call::SerializedFMUstateSize, "canSerializeFMUstate")
+}
+
+/// fmi2SerializeFMUstate: not offered (`canSerializeFMUstate="false"`); logs and returns fmi2Error.
+#[no_mangle]
+pub extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    _state: fmi2FMUstate,
+    _bytes: *mut fmi2Byte,
+    _size: usize,
+) -> fmi2Status {
+    not_offered(c, Call::SerializeFMUstate, "canSerializeFMUstate")
+}
+
+/// fmi2DeSerializeFMUstate: not offered (`canSerializeFMUstate="false"`); logs and returns fmi2Error.
+#[no_mangle]
+pub extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    _bytes: *const fmi2Byte,
+    _size: usize,
+    _state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    not_offered(c, Call::DeSerializeFMUstate, "canSerializeFMUstate")
+}
+
+/// fmi2GetDirectionalDerivative: not offered (`providesDirectionalDerivative="false"`); logs and returns fmi2Error.
+#[no_mangle]
+pub extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    _vUnknown_ref: *const fmi2ValueReference,
+    _nUnknown: usize,
+    _vKnown_ref: *const fmi2ValueReference,
+    _nKnown: usize,
+    _dvKnown: *const fmi2Real,
+    _dvUnknown: *mut fmi2Real,
+) -> fmi2Status {
+    not_offered(c, Call::GetDirectionalDerivative, "providesDirectionalDerivative")
+}
+
+/// fmi2SetRealInputDerivatives: not offered (`canInterpolateInputs="false"`); logs and returns fmi2Error.
+#[no_mangle]
+pub extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *const fmi2Real,
+) -> fmi2Status {
+    not_offered(c, Call::SetRealInputDerivatives, "canInterpolateInputs")
+}
+
+/// fmi2GetRealOutputDerivatives: not offered (`maxOutputDerivativeOrder="false"`); logs and returns fmi2Error.
+#[no_mangle]
+pub extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
+    not_offered(c, Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder")
+}
+
+// ---------------------------------------------------------------- co-simulation
+
+/// fmi2DoStep: synchronous; `currentCommunicationPoint` must be the FMU's time.
+#[no_mangle]
+pub extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    with_instance(c, Call::DoStep, |inst| {
+        inst.do_step(currentCommunicationPoint, communicationStepSize)
+    })
+}
+
+/// fmi2CancelStep: steps are never asynchronous, so there is nothing to cancel.
+#[no_mangle]
+pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    with_instance(c, Call::CancelStep, |_| Ok(fmi2OK))
+}
+
+fn status_kind_not_provided(kind: fmi2StatusKind, what: &str) -> CallResult {
+    Err(Failure {
+        status: fmi2Discard,
+        message: format!("status kind {kind} has no {what} value here (steps are never asynchronous)"),
+    })
+}
+
+/// fmi2GetStatus: no status kind applies (steps never return fmi2Pending).
+///
+/// # Safety
+/// `value` must be NULL or valid for writes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
+    with_instance(c, Call::GetStatus, |_| {
+        out(value, "value")?;
+        status_kind_not_provided(s, "fmi2Status")
+    })
+}
+
+/// fmi2GetRealStatus: answers fmi2LastSuccessfulTime.
+///
+/// # Safety
+/// `value` must be NULL or valid for writes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    with_instance(c, Call::GetRealStatus, |inst| {
+        let value = out(value, "value")?;
+        if s != FMI2_LAST_SUCCESSFUL_TIME {
+            return status_kind_not_provided(s, "Real");
+        }
+        *value = inst.time();
+        Ok(fmi2OK)
+    })
+}
+
+/// fmi2GetIntegerStatus: no status kind has an Integer value.
+///
+/// # Safety
+/// `value` must be NULL or valid for writes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    with_instance(c, Call::GetIntegerStatus, |_| {
+        out(value, "value")?;
+        status_kind_not_provided(s, "Integer")
+    })
+}
+
+/// fmi2GetBooleanStatus: answers fmi2Terminated (the model never asks to stop).
+///
+/// # Safety
+/// `value` must be NULL or valid for writes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    with_instance(c, Call::GetBooleanStatus, |_| {
+        let value = out(value, "value")?;
+        if s != FMI2_TERMINATED {
+            return status_kind_not_provided(s, "Boolean");
+        }
+        *value = FMI2_FALSE;
+        Ok(fmi2OK)
+    })
+}
+
+/// fmi2GetStringStatus: fmi2PendingStatus never applies (no asynchronous steps).
+///
+/// # Safety
+/// `value` must be NULL or valid for writes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    with_instance(c, Call::GetStringStatus, |_| {
+        out(value, "value")?;
+        status_kind_not_provided(s, "String")
+    })
+}

@@ -1,0 +1,287 @@
+//! One FMU instance: the model, the FMI state, the logger, and the checks the
+//! standard asks for. Safe Rust: the C pointers were turned into slices and
+//! strings by `ffi` before anything here runs.
+
+use super::logger::{Category, Logger};
+use super::states::{Call, State};
+use super::types::fmi2Status::{self, *};
+use crate::variables::{Access, BaseType, Causality, FmuModel, Variability, Variable};
+
+/// A failed call: the status to return and the message to log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// fmi2Error, fmi2Discard or fmi2Fatal.
+    pub status: fmi2Status,
+    /// Why, naming the variable or argument concerned.
+    pub message: String,
+}
+
+/// Result of an instance method: the status of a successful call, or a failure.
+pub type CallResult = Result<fmi2Status, Failure>;
+
+fn error(message: impl Into<String>) -> Failure {
+    Failure {
+        status: fmi2Error,
+        message: message.into(),
+    }
+}
+
+/// Relative tolerance for comparing the importer's time with the instance's.
+const TIME_TOLERANCE: f64 = 1e-9;
+
+/// The FMI interface kind this instance was created for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    /// Model Exchange.
+    ModelExchange,
+    /// Co-Simulation.
+    CoSimulation,
+}
+
+/// An FMU instance of model `M`.
+pub struct Instance<M: FmuModel> {
+    /// The model.
+    pub model: M,
+    variables: Vec<Variable<M>>,
+    /// Per base type, value reference -> index into `variables`.
+    lookup: [Vec<Option<u32>>; 3],
+    /// Current state of the standard's state machine.
+    pub state: State,
+    /// The interface kind.
+    pub interface: Interface,
+    /// The logger.
+    pub logger: Logger,
+    start_time: f64,
+    stop_time: Option<f64>,
+    /// A parameter changed since the model was last initialized.
+    parameters_changed: bool,
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// A new instance in state Instantiated.
+    pub fn new(interface: Interface, logger: Logger) -> Self {
+        let variables = M::variables();
+        let mut lookup: [Vec<Option<u32>>; 3] = Default::default();
+        for (index, v) in variables.iter().enumerate() {
+            let table = &mut lookup[v.base_type() as usize];
+            let vr = v.value_reference as usize;
+            if table.len() <= vr {
+                table.resize(vr + 1, None);
+            }
+            table[vr] = Some(index as u32);
+        }
+        Self {
+            model: M::default(),
+            variables,
+            lookup,
+            state: State::Instantiated,
+            interface,
+            logger,
+            start_time: 0.0,
+            stop_time: None,
+            parameters_changed: true,
+        }
+    }
+
+    /// Checks that `call` is legal in the current state.
+    pub fn check_state(&self, call: Call) -> Result<(), Failure> {
+        if call.is_legal_in(self.state) {
+            Ok(())
+        } else {
+            Err(error(format!("not allowed in state {}", self.state.name())))
+        }
+    }
+
+    /// Logs a life-cycle message in logEvents.
+    pub fn log_event(&self, call: Call, message: &str) {
+        self.logger
+            .log_in(Category::Events, fmi2OK, &format!("{}: {message}", call.name()));
+    }
+
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> CallResult {
+        let _ = tolerance; // fixed-step RK4: the tolerance does not apply
+        if !start.is_finite() {
+            return Err(error(format!("startTime = {start} is not finite")));
+        }
+        if let Some(stop) = stop {
+            if stop.is_nan() || stop < start {
+                return Err(error(format!("stopTime = {stop} is before startTime = {start}")));
+            }
+        }
+        self.start_time = start;
+        self.stop_time = stop;
+        Ok(fmi2OK)
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> CallResult {
+        self.state = State::InitializationMode;
+        self.parameters_changed = true;
+        Ok(fmi2OK)
+    }
+
+    /// fmi2ExitInitializationMode: builds the model from the parameters and
+    /// reports invalid ones (error) and implausible ones (warning).
+    pub fn exit_initialization_mode(&mut self) -> CallResult {
+        let warnings = self.model.initialize(self.start_time).map_err(error)?;
+        self.parameters_changed = false;
+        self.state = match self.interface {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => State::EventMode,
+        };
+        for w in &warnings {
+            self.logger.log(
+                fmi2Warning,
+                &format!("{}: {w}", Call::ExitInitializationMode.name()),
+            );
+        }
+        Ok(if warnings.is_empty() { fmi2OK } else { fmi2Warning })
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> CallResult {
+        self.state = State::Terminated;
+        Ok(fmi2OK)
+    }
+
+    /// fmi2Reset: every variable back to its default, as after fmi2Instantiate.
+    pub fn reset(&mut self) -> CallResult {
+        self.model = M::default();
+        self.state = State::Instantiated;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.parameters_changed = true;
+        Ok(fmi2OK)
+    }
+
+    fn find(&self, base: BaseType, vr: u32) -> Result<&Variable<M>, Failure> {
+        self.lookup[base as usize]
+            .get(vr as usize)
+            .copied()
+            .flatten()
+            .map(|i| &self.variables[i as usize])
+            .ok_or_else(|| error(format!("unknown {base:?} value reference {vr}")))
+    }
+
+    /// Before reading values in initialization mode, rebuild the model so that
+    /// outputs reflect parameters set since.
+    fn refresh_for_read(&mut self) -> Result<(), Failure> {
+        if self.state == State::InitializationMode && self.parameters_changed {
+            self.model.initialize(self.start_time).map_err(error)?;
+            self.parameters_changed = false;
+        }
+        Ok(())
+    }
+
+    /// fmi2GetReal / fmi2GetInteger / fmi2GetBoolean, through `read` which
+    /// picks the value of the right type out of a variable's accessor.
+    pub fn get<T>(
+        &mut self,
+        base: BaseType,
+        vrs: &[u32],
+        values: &mut [T],
+        read: impl Fn(&Access<M>, &M) -> Option<T>,
+    ) -> CallResult {
+        self.refresh_for_read()?;
+        for (vr, value) in vrs.iter().zip(values.iter_mut()) {
+            let v = self.find(base, *vr)?;
+            *value = read(&v.access, &self.model).expect("lookup is per base type");
+        }
+        Ok(fmi2OK)
+    }
+
+    /// Whether `v` may be written in the current state (FMI 2.0 Table in 4.2.4
+    /// and the notes on causality, variability and initial).
+    fn check_writable(&self, v: &Variable<M>) -> Result<(), Failure> {
+        let why = match (v.causality, self.state) {
+            (Causality::Output | Causality::Independent, _) => {
+                Some(format!("{:?}", v.causality).to_lowercase())
+            }
+            (Causality::Input, _) => None,
+            (Causality::Parameter, State::Instantiated | State::InitializationMode) => None,
+            (Causality::Parameter, _) if v.variability == Variability::Tunable => None,
+            (Causality::Parameter, state) => Some(format!(
+                "a fixed parameter, which cannot change in state {}",
+                state.name()
+            )),
+        };
+        match why {
+            None => Ok(()),
+            Some(why) => Err(error(format!("cannot set {}: it is {why}", v.name))),
+        }
+    }
+
+    /// fmi2SetReal / fmi2SetInteger / fmi2SetBoolean. Every value is checked
+    /// (known reference, writable now, finite, within min/max) before any is
+    /// stored, so a rejected call changes nothing.
+    pub fn set<T: Copy + Into<f64> + std::fmt::Display>(
+        &mut self,
+        base: BaseType,
+        vrs: &[u32],
+        values: &[T],
+        write: impl Fn(&Access<M>, &mut M, T),
+    ) -> CallResult {
+        for (vr, &value) in vrs.iter().zip(values) {
+            let v = self.find(base, *vr)?;
+            self.check_writable(v)?;
+            let x: f64 = value.into();
+            if !x.is_finite() {
+                return Err(error(format!(
+                    "cannot set {} to {value}: not a finite number",
+                    v.name
+                )));
+            }
+            if v.min.is_some_and(|min| x < min) || v.max.is_some_and(|max| x > max) {
+                return Err(error(format!(
+                    "cannot set {} to {value}: outside [{}, {}]",
+                    v.name,
+                    v.min.unwrap_or(f64::NEG_INFINITY),
+                    v.max.unwrap_or(f64::INFINITY)
+                )));
+            }
+        }
+        for (vr, &value) in vrs.iter().zip(values) {
+            let index = self.lookup[base as usize][*vr as usize].expect("checked above") as usize;
+            let v = &self.variables[index];
+            if v.causality == Causality::Parameter {
+                self.parameters_changed = true;
+            }
+            write(&v.access, &mut self.model, value);
+        }
+        Ok(fmi2OK)
+    }
+
+    /// fmi2DoStep.
+    pub fn do_step(&mut self, current: f64, h: f64) -> CallResult {
+        let time = self.model.time();
+        if !current.is_finite() || (current - time).abs() > TIME_TOLERANCE * (time.abs() + h.abs()).max(1.0) {
+            return Err(error(format!(
+                "currentCommunicationPoint = {current} does not match the FMU's time {time}"
+            )));
+        }
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(error(format!(
+                "communicationStepSize = {h} must be finite and > 0"
+            )));
+        }
+        if let Some(stop) = self.stop_time {
+            if current + h > stop + TIME_TOLERANCE * (stop.abs() + h).max(1.0) {
+                return Err(error(format!(
+                    "step to {} would pass stopTime = {stop}",
+                    current + h
+                )));
+            }
+        }
+        self.model.step(current, h).map_err(|message| {
+            self.state = State::Error;
+            error(message)
+        })?;
+        Ok(fmi2OK)
+    }
+
+    /// Time of the last completed step (s).
+    pub fn time(&self) -> f64 {
+        self.model.time()
+    }
+}

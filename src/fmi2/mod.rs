@@ -1,0 +1,9 @@
+//! The FMI 2.0 C boundary: the only `unsafe` code of the crate. Generic over
+//! the model through [`crate::variables::FmuModel`], instantiated for the
+//! hexacopter [`crate::simulator::Simulator`] in `ffi`.
+
+pub mod ffi;
+pub mod instance;
+pub mod logger;
+pub mod states;
+pub mod types;

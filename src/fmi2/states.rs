@@ -1,0 +1,267 @@
+//! The standard's state machine (FMI 2.0, sections 3.2.3 and 4.2.4) as data:
+//! which call is legal in which state, in one place.
+
+/// States of an instance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum State {
+    /// After fmi2Instantiate or fmi2Reset.
+    Instantiated,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
+    InitializationMode,
+    /// Model Exchange: event mode.
+    EventMode,
+    /// Model Exchange: continuous-time mode.
+    ContinuousTimeMode,
+    /// Co-Simulation: ready for the next step.
+    StepComplete,
+    /// Co-Simulation: after a step returned fmi2Discard.
+    StepFailed,
+    /// Co-Simulation: after fmi2CancelStep.
+    StepCanceled,
+    /// After fmi2Terminate.
+    Terminated,
+    /// After a call returned fmi2Error that left the instance unusable.
+    Error,
+    /// After fmi2Fatal: nothing but freeing is allowed (and even that is not).
+    Fatal,
+}
+
+impl State {
+    /// The state's name as the standard writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Instantiated => "Instantiated",
+            Self::InitializationMode => "InitializationMode",
+            Self::EventMode => "EventMode",
+            Self::ContinuousTimeMode => "ContinuousTimeMode",
+            Self::StepComplete => "StepComplete",
+            Self::StepFailed => "StepFailed",
+            Self::StepCanceled => "StepCanceled",
+            Self::Terminated => "Terminated",
+            Self::Error => "Error",
+            Self::Fatal => "Fatal",
+        }
+    }
+
+    const fn bit(self) -> u16 {
+        1 << self as u16
+    }
+}
+
+/// Every FMI function that takes an instance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum Call {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFMUstate,
+    SetFMUstate,
+    FreeFMUstate,
+    SerializedFMUstateSize,
+    SerializeFMUstate,
+    DeSerializeFMUstate,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
+}
+
+use State::*;
+
+const fn mask(states: &[State]) -> u16 {
+    let mut m = 0;
+    let mut i = 0;
+    while i < states.len() {
+        m |= states[i].bit();
+        i += 1;
+    }
+    m
+}
+
+const ALL_BUT_FATAL: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+const GET_VALUES: u16 = mask(&[
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+const SET_VALUES: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    StepComplete,
+]);
+const GET_STATE: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+const CS_STATUS: u16 = mask(&[StepComplete, StepFailed, StepCanceled, Terminated]);
+
+impl Call {
+    /// The exported function's name, for messages.
+    pub fn name(self) -> &'static str {
+        macro_rules! names {
+            ($($v:ident),*) => { match self { $(Self::$v => concat!("fmi2", stringify!($v)),)* } };
+        }
+        names!(
+            SetDebugLogging,
+            FreeInstance,
+            SetupExperiment,
+            EnterInitializationMode,
+            ExitInitializationMode,
+            Terminate,
+            Reset,
+            GetReal,
+            GetInteger,
+            GetBoolean,
+            GetString,
+            SetReal,
+            SetInteger,
+            SetBoolean,
+            SetString,
+            GetFMUstate,
+            SetFMUstate,
+            FreeFMUstate,
+            SerializedFMUstateSize,
+            SerializeFMUstate,
+            DeSerializeFMUstate,
+            GetDirectionalDerivative,
+            SetRealInputDerivatives,
+            GetRealOutputDerivatives,
+            DoStep,
+            CancelStep,
+            GetStatus,
+            GetRealStatus,
+            GetIntegerStatus,
+            GetBooleanStatus,
+            GetStringStatus,
+            EnterEventMode,
+            NewDiscreteStates,
+            EnterContinuousTimeMode,
+            CompletedIntegratorStep,
+            SetTime,
+            SetContinuousStates,
+            GetDerivatives,
+            GetEventIndicators,
+            GetContinuousStates,
+            GetNominalsOfContinuousStates
+        )
+    }
+
+    /// The states in which the standard allows this call. Set* is refined per
+    /// variable by the instance (causality, variability, initial).
+    const fn legal_states(self) -> u16 {
+        match self {
+            Self::SetDebugLogging | Self::Reset | Self::FreeInstance => ALL_BUT_FATAL,
+            Self::SetupExperiment | Self::EnterInitializationMode => mask(&[Instantiated]),
+            Self::ExitInitializationMode => mask(&[InitializationMode]),
+            Self::Terminate => mask(&[EventMode, ContinuousTimeMode, StepComplete, StepFailed]),
+            Self::GetReal | Self::GetInteger | Self::GetBoolean | Self::GetString => GET_VALUES,
+            Self::SetReal | Self::SetInteger | Self::SetBoolean | Self::SetString => SET_VALUES,
+            Self::GetFMUstate => GET_STATE,
+            Self::SetFMUstate
+            | Self::FreeFMUstate
+            | Self::SerializedFMUstateSize
+            | Self::SerializeFMUstate
+            | Self::DeSerializeFMUstate => ALL_BUT_FATAL,
+            Self::GetDirectionalDerivative => mask(&[
+                InitializationMode,
+                EventMode,
+                ContinuousTimeMode,
+                StepComplete,
+                StepFailed,
+                StepCanceled,
+                Terminated,
+                Error,
+            ]),
+            Self::SetRealInputDerivatives => mask(&[Instantiated, InitializationMode, StepComplete]),
+            Self::GetRealOutputDerivatives => {
+                mask(&[StepComplete, StepFailed, StepCanceled, Terminated, Error])
+            }
+            Self::DoStep => mask(&[StepComplete]),
+            // Only legal while an asynchronous step runs, which this FMU never starts.
+            Self::CancelStep => 0,
+            Self::GetStatus
+            | Self::GetRealStatus
+            | Self::GetIntegerStatus
+            | Self::GetBooleanStatus
+            | Self::GetStringStatus => CS_STATUS,
+            Self::EnterEventMode => mask(&[EventMode, ContinuousTimeMode]),
+            Self::NewDiscreteStates => mask(&[EventMode]),
+            Self::EnterContinuousTimeMode => mask(&[EventMode]),
+            Self::CompletedIntegratorStep => mask(&[ContinuousTimeMode]),
+            Self::SetTime => mask(&[EventMode, ContinuousTimeMode]),
+            Self::SetContinuousStates => mask(&[ContinuousTimeMode]),
+            Self::GetDerivatives | Self::GetEventIndicators => mask(&[
+                InitializationMode,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ]),
+            Self::GetContinuousStates | Self::GetNominalsOfContinuousStates => mask(&[
+                InitializationMode,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ]),
+        }
+    }
+
+    /// Whether the call is legal in `state`.
+    pub fn is_legal_in(self, state: State) -> bool {
+        self.legal_states() & state.bit() != 0
+    }
+}

@@ -1,0 +1,155 @@
+//! The model description, generated from the variable table.
+
+use model_description as md;
+
+use super::{guid, Access, Category, Causality, FmuModel, Variability, Variable, MODEL_IDENTIFIER, UNITS};
+use crate::simulator::Simulator;
+
+fn causality(c: Causality) -> md::Causality {
+    match c {
+        Causality::Parameter => md::Causality::Parameter,
+        Causality::Input => md::Causality::Input,
+        Causality::Output => md::Causality::Output,
+        Causality::Independent => md::Causality::Independent,
+    }
+}
+
+fn variability(v: Variability) -> md::Variability {
+    match v {
+        Variability::Fixed => md::Variability::Fixed,
+        Variability::Tunable => md::Variability::Tunable,
+        Variability::Discrete => md::Variability::Discrete,
+        Variability::Continuous => md::Variability::Continuous,
+    }
+}
+
+/// One ScalarVariable: start values of parameters and inputs are read from a
+/// default model, so they are the values the binary starts with.
+fn scalar_variable<M: FmuModel>(v: &Variable<M>, defaults: &M) -> md::ScalarVariable {
+    let settable = v.is_settable();
+    let kind: md::VariableType = match &v.access {
+        Access::Real { get, .. } => md::RealVariable {
+            unit: Some(v.unit.into()),
+            display_unit: v.display_unit.map(Into::into),
+            min: v.min,
+            max: v.max,
+            start: settable.then(|| get(defaults)),
+            ..Default::default()
+        }
+        .into(),
+        Access::Integer { get, .. } => md::IntegerVariable {
+            min: v.min.map(|x| x as i32),
+            max: v.max.map(|x| x as i32),
+            start: settable.then(|| get(defaults)),
+            ..Default::default()
+        }
+        .into(),
+        Access::Boolean { get, .. } => md::BooleanVariable {
+            start: settable.then(|| get(defaults)),
+            ..Default::default()
+        }
+        .into(),
+    };
+    let initial = match v.causality {
+        Causality::Parameter => Some(md::Initial::Exact),
+        Causality::Output => Some(md::Initial::Calculated),
+        Causality::Input | Causality::Independent => None,
+    };
+    md::ScalarVariable {
+        description: Some(v.description.to_string()),
+        causality: Some(causality(v.causality)),
+        variability: Some(variability(v.variability)),
+        initial,
+        ..md::ScalarVariable::new(v.name.to_string(), v.value_reference, kind)
+    }
+}
+
+fn unit_definitions() -> md::UnitDefinitions {
+    let units = UNITS
+        .iter()
+        .map(|u| {
+            let [kg, m, s, a, k, mol, cd, rad] = u.base;
+            let base = md::BaseUnit {
+                kg,
+                m,
+                s,
+                a,
+                k,
+                mol,
+                cd,
+                rad,
+                ..Default::default()
+            };
+            u.display
+                .iter()
+                .fold(md::Unit::new(u.name, base), |unit, &(name, factor)| {
+                    unit.with_display_unit(md::DisplayUnit::new(name, factor))
+                })
+        })
+        .collect();
+    md::UnitDefinitions { units }
+}
+
+/// The complete model description of the hexacopter FMU.
+pub fn model_description() -> md::FmiModelDescription {
+    let defaults = Simulator::default();
+    let table = Simulator::variables();
+    let variables: Vec<_> = table.iter().map(|v| scalar_variable(v, &defaults)).collect();
+    // ModelStructure indices are 1-based positions in ModelVariables.
+    let outputs: Vec<_> = table
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| md::Unknown::new(i as u32 + 1))
+        .collect();
+    md::FmiModelDescription {
+        description: Some(
+            "Hexacopter flight dynamics after Le & Nam (2015): quaternion Newton-Euler rigid body, \
+             six rotors (thrust C_T w^2, drag torque C_tau w^2, gyroscopic effect), RK4"
+                .into(),
+        ),
+        author: Some("The hexacopter FMU developers".into()),
+        version: Some(env!("CARGO_PKG_VERSION").into()),
+        license: Some(env!("CARGO_PKG_LICENSE").into()),
+        generation_tool: Some(format!("hexacopter xtask {}", env!("CARGO_PKG_VERSION"))),
+        variable_naming_convention: Some(md::VariableNamingConvention::Structured),
+        co_simulation: Some(md::CoSimulation {
+            needs_execution_tool: Some(false),
+            can_handle_variable_communication_step_size: Some(true),
+            can_interpolate_inputs: Some(false),
+            max_output_derivative_order: Some(0),
+            can_run_asynchronuously: Some(false),
+            can_be_instantiated_only_once_per_process: Some(false),
+            can_not_use_memory_management_functions: Some(true),
+            can_get_and_set_fmu_state: Some(false),
+            can_serialize_fmu_state: Some(false),
+            provides_directional_derivative: Some(false),
+            ..md::CoSimulation::new(MODEL_IDENTIFIER)
+        }),
+        unit_definitions: Some(unit_definitions()),
+        log_categories: Some(md::LogCategories {
+            categories: Category::ALL
+                .iter()
+                .map(|c| md::Category::new(c.name(), c.description()))
+                .collect(),
+        }),
+        default_experiment: Some(md::DefaultExperiment {
+            start_time: Some(0.0),
+            stop_time: Some(30.0),
+            step_size: Some(0.01),
+            tolerance: None,
+        }),
+        model_variables: md::ModelVariables { variables },
+        model_structure: md::ModelStructure {
+            initial_unknowns: outputs.clone(),
+            outputs,
+            derivatives: Vec::new(),
+        },
+        ..md::FmiModelDescription::new("Hexacopter", guid::<Simulator>())
+    }
+}
+
+/// The model description as XML text.
+pub fn model_description_xml() -> String {
+    md::to_xml(&model_description()).expect("the model description always serializes")
+}

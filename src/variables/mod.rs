@@ -1,0 +1,136 @@
+//! The FMU's variables, declared once: the table that the FMI boundary
+//! dispatches `fmi2Get*`/`fmi2Set*` through and that `modelDescription.xml` is
+//! generated from, so the two can never disagree.
+
+mod description;
+mod guid;
+mod log_categories;
+mod table;
+mod units;
+
+pub use description::{model_description, model_description_xml};
+pub use guid::guid;
+pub use log_categories::Category;
+pub use table::MODEL_IDENTIFIER;
+pub use units::{UnitDef, UNITS};
+
+use std::borrow::Cow;
+
+/// FMI causality of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Causality {
+    /// Set by the user before initialization (or tunable during the run).
+    Parameter,
+    /// Set by the importer at every communication point.
+    Input,
+    /// Computed by the model.
+    Output,
+    /// The simulation time.
+    Independent,
+}
+
+/// FMI variability of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Variability {
+    /// Fixed after initialization.
+    Fixed,
+    /// May change between communication steps.
+    Tunable,
+    /// Changes only at discrete instants.
+    Discrete,
+    /// May change continuously in time.
+    Continuous,
+}
+
+/// How a variable's value is read and written on a model `M`.
+pub enum Access<M> {
+    /// A Real variable.
+    Real {
+        /// Reads the value.
+        get: fn(&M) -> f64,
+        /// Writes the value; None for outputs.
+        set: Option<fn(&mut M, f64)>,
+    },
+    /// An Integer variable.
+    Integer {
+        /// Reads the value.
+        get: fn(&M) -> i32,
+        /// Writes the value; None for outputs.
+        set: Option<fn(&mut M, i32)>,
+    },
+    /// A Boolean variable.
+    Boolean {
+        /// Reads the value.
+        get: fn(&M) -> bool,
+        /// Writes the value; None for outputs.
+        set: Option<fn(&mut M, bool)>,
+    },
+}
+
+/// FMI base type of a variable: value references are unique per base type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BaseType {
+    /// fmi2Real.
+    Real,
+    /// fmi2Integer.
+    Integer,
+    /// fmi2Boolean.
+    Boolean,
+}
+
+/// One FMI variable of a model `M`.
+pub struct Variable<M> {
+    /// Name, following `variableNamingConvention="structured"`.
+    pub name: Cow<'static, str>,
+    /// Value reference, unique within its base type.
+    pub value_reference: u32,
+    /// What the variable means, with its unit in words where helpful.
+    pub description: Cow<'static, str>,
+    /// FMI causality.
+    pub causality: Causality,
+    /// FMI variability.
+    pub variability: Variability,
+    /// Unit name from [`UNITS`] (Real variables; "1" for dimensionless).
+    pub unit: &'static str,
+    /// Display unit name defined under `unit` in [`UNITS`], if any.
+    pub display_unit: Option<&'static str>,
+    /// Smallest admissible value, checked on every set.
+    pub min: Option<f64>,
+    /// Largest admissible value, checked on every set.
+    pub max: Option<f64>,
+    /// How to read and write it.
+    pub access: Access<M>,
+}
+
+impl<M> Variable<M> {
+    /// The variable's base type.
+    pub fn base_type(&self) -> BaseType {
+        match self.access {
+            Access::Real { .. } => BaseType::Real,
+            Access::Integer { .. } => BaseType::Integer,
+            Access::Boolean { .. } => BaseType::Boolean,
+        }
+    }
+
+    /// Whether an importer may write it at all.
+    pub fn is_settable(&self) -> bool {
+        matches!(self.causality, Causality::Parameter | Causality::Input)
+    }
+}
+
+/// What the FMI boundary needs from a model: its variable table and its life cycle.
+/// Nothing here is FMI-typed; the boundary is generic over it.
+pub trait FmuModel: Clone + Default + 'static {
+    /// The table of variables, in the order they appear in the model description.
+    fn variables() -> Vec<Variable<Self>>;
+
+    /// Prepares the model from its parameters for a run starting at `start_time` (s).
+    /// Returns warnings to log, or an error naming the offending parameter.
+    fn initialize(&mut self, start_time: f64) -> Result<Vec<String>, String>;
+
+    /// Advances from `time` by `h` (s). An error names the cause.
+    fn step(&mut self, time: f64, h: f64) -> Result<(), String>;
+
+    /// The model's time (s).
+    fn time(&self) -> f64;
+}

@@ -1,0 +1,45 @@
+//! `cargo xtask fmu`: the release library packaged with its model description
+//! and documentation as `target/fmu/Hexacopter.fmu`, byte-reproducible.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use hexacopter::variables::{model_description_xml, MODEL_IDENTIFIER};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+use crate::{cargo, documentation, header, root, run};
+
+/// Builds the FMU and returns its path.
+pub fn build() -> Result<PathBuf, String> {
+    run(cargo().args(["build", "--release", "--lib", "--package", "hexacopter"]))?;
+    header::generate()?;
+    let library = root().join("target/release/libhexacopter.so");
+    let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
+    let xml = model_description_xml();
+    let out_dir = root().join("target/fmu");
+    std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
+    // Kept beside the archive for reading and for tests.
+    std::fs::write(out_dir.join("modelDescription.xml"), &xml).map_err(|e| e.to_string())?;
+
+    let html = documentation::index_html();
+    let entries: [(String, &[u8]); 3] = [
+        ("modelDescription.xml".into(), xml.as_bytes()),
+        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), &binary),
+        ("documentation/index.html".into(), html.as_bytes()),
+    ];
+    let path = out_dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
+    let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = ZipWriter::new(file);
+    // A fixed timestamp and fixed permissions make the archive a function of its contents.
+    let options = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .last_modified_time(DateTime::default())
+        .unix_permissions(0o644);
+    for (name, bytes) in entries {
+        zip.start_file(name, options).map_err(|e| e.to_string())?;
+        zip.write_all(bytes).map_err(|e| e.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    Ok(path)
+}

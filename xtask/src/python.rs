@@ -1,0 +1,36 @@
+//! The project's Python environment: `.venv/` built from pinned requirements.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use crate::{root, run};
+
+const REQUIREMENTS: &str = "tests/python/requirements.txt";
+
+/// Creates or updates `.venv/` from the pinned requirements and returns its
+/// Python. Reinstalls only when the requirements file changed.
+pub fn venv() -> Result<PathBuf, String> {
+    let venv = root().join(".venv");
+    let python = venv.join("bin/python");
+    let requirements =
+        std::fs::read_to_string(root().join(REQUIREMENTS)).map_err(|e| format!("{REQUIREMENTS}: {e}"))?;
+    let stamp = venv.join("requirements.installed");
+    if python.exists() && std::fs::read_to_string(&stamp).is_ok_and(|s| s == requirements) {
+        return Ok(python);
+    }
+    if !python.exists() {
+        let system = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+        run(Command::new(system).args(["-m", "venv"]).arg(&venv))?;
+    }
+    run(Command::new(&python).args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+        "-r",
+        REQUIREMENTS,
+    ]))?;
+    std::fs::write(&stamp, requirements).map_err(|e| format!("{}: {e}", stamp.display()))?;
+    Ok(python)
+}
