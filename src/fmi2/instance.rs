@@ -195,9 +195,7 @@ impl<M: FmuModel> Instance<M> {
     /// and the notes on causality, variability and initial).
     fn check_writable(&self, v: &Variable<M>) -> Result<(), Failure> {
         let why = match (v.causality, self.state) {
-            (Causality::Output | Causality::Independent, _) => {
-                Some(format!("{:?}", v.causality).to_lowercase())
-            }
+            (Causality::Output, _) => Some("an output".to_string()),
             (Causality::Input, _) => None,
             (Causality::Parameter, State::Instantiated | State::InitializationMode) => None,
             (Causality::Parameter, _) if v.variability == Variability::Tunable => None,

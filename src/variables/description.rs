@@ -10,7 +10,6 @@ fn causality(c: Causality) -> md::Causality {
         Causality::Parameter => md::Causality::Parameter,
         Causality::Input => md::Causality::Input,
         Causality::Output => md::Causality::Output,
-        Causality::Independent => md::Causality::Independent,
     }
 }
 
@@ -53,7 +52,7 @@ fn scalar_variable<M: FmuModel>(v: &Variable<M>, defaults: &M) -> md::ScalarVari
     let initial = match v.causality {
         Causality::Parameter => Some(md::Initial::Exact),
         Causality::Output => Some(md::Initial::Calculated),
-        Causality::Input | Causality::Independent => None,
+        Causality::Input => None,
     };
     md::ScalarVariable {
         description: Some(v.description.to_string()),

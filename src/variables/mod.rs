@@ -25,8 +25,6 @@ pub enum Causality {
     Input,
     /// Computed by the model.
     Output,
-    /// The simulation time.
-    Independent,
 }
 
 /// FMI variability of a variable.

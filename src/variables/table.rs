@@ -104,19 +104,9 @@ macro_rules! per_motor {
 impl FmuModel for Simulator {
     fn variables() -> Vec<Variable<S>> {
         use Causality::*;
-        let mut v = vec![variable(
-            "time",
-            0,
-            Independent,
-            Variability::Continuous,
-            "s",
-            None,
-            "Simulation time",
-            Access::Real {
-                get: |s| s.time(),
-                set: None,
-            },
-        )];
+        // No `time` variable: FMI Library (libcosim's loader) rejects an
+        // independent variable without a start value, which FMI 2.0 requires.
+        let mut v = Vec::new();
         v.extend([
             output("x", 1, "m", None, "Position x, earth frame (z up)", |s| {
                 s.state().position.x

@@ -1,0 +1,117 @@
+"""Shared fixtures: the built FMU, its model description, and a low-level
+FMU2Slave wrapper that records what the FMU logs."""
+
+import ctypes
+import pathlib
+import shutil
+import tempfile
+
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCENARIOS = ROOT / "scenarios"
+
+
+def pytest_addoption(parser):
+    parser.addoption("--fmu", default=str(ROOT / "target/fmu/Hexacopter.fmu"), help="path of the FMU under test")
+
+
+@pytest.fixture(scope="session")
+def fmu_path(request):
+    path = pathlib.Path(request.config.getoption("--fmu"))
+    assert path.exists(), f"{path} missing: run `cargo xtask fmu`"
+    return str(path)
+
+
+@pytest.fixture(scope="session")
+def unzipped(fmu_path):
+    directory = tempfile.mkdtemp(prefix="hexacopter-fmu-")
+    extract(fmu_path, directory)
+    yield directory
+    shutil.rmtree(directory, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def model_description(fmu_path):
+    return read_model_description(fmu_path, validate=True)
+
+
+@pytest.fixture(scope="session")
+def vrs(model_description):
+    return {v.name: v.valueReference for v in model_description.modelVariables}
+
+
+@pytest.fixture(scope="session")
+def starts(model_description):
+    return {v.name: float(v.start) if v.type == "Real" else v.start
+            for v in model_description.modelVariables if v.start is not None}
+
+
+LOGGER_WITH_ONE_VARARG = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int,
+                                          ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p)
+
+
+class Slave:
+    """An FMU2Slave whose logger messages are kept in `messages` as
+    (status, category, text); `call` returns the fmi2Status of any call
+    instead of raising."""
+
+    def __init__(self, model_description, unzipped, name="instance", logging_on=False):
+        self.messages = []
+
+        def logger(env, instance, status, category, fmt, text):
+            # The FMU's format is always "%s" with the message as the single
+            # variadic argument; on x86-64 a variadic pointer arrives like a
+            # sixth fixed one, so it can be read here.
+            self.formats.add(fmt)
+            self.messages.append((status, category.decode(), text.decode()))
+
+        self.formats = set()
+        self._logger = LOGGER_WITH_ONE_VARARG(logger)
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = ctypes.cast(self._logger, fmi2CallbackLoggerTYPE)
+        self.fmu = FMU2Slave(guid=model_description.guid, unzipDirectory=unzipped,
+                             modelIdentifier=model_description.coSimulation.modelIdentifier,
+                             instanceName=name)
+        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging_on)
+
+    def call(self, function, *args):
+        try:
+            result = getattr(self.fmu, function)(*args)
+            return 0 if result is None or not isinstance(result, int) else result
+        except FMICallException as e:
+            return e.status
+
+    def start(self, start_values=None, vrs=None, stop_time=None):
+        self.fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
+        self.fmu.enterInitializationMode()
+        for name, value in (start_values or {}).items():
+            self.fmu.setReal([vrs[name]], [value])
+        self.fmu.exitInitializationMode()
+
+    def logged(self, *words):
+        """True if one message contains every word."""
+        return any(all(w in text for w in words) for _, _, text in self.messages)
+
+    def free(self):
+        self.fmu.freeInstance()
+
+
+@pytest.fixture
+def slave_factory(model_description, unzipped):
+    created = []
+
+    def make(**kwargs):
+        slave = Slave(model_description, unzipped, **kwargs)
+        created.append(slave)
+        return slave
+
+    yield make
+    for slave in created:
+        try:
+            slave.free()
+        except Exception:
+            pass

@@ -1,0 +1,104 @@
+"""The FMU passes fmpy's validation, and its model description is the
+interface of docs/interface.md, consistent with the binary."""
+
+import re
+import subprocess
+import zipfile
+
+from fmpy.validation import validate_fmu
+
+# The contract of docs/interface.md: name -> (causality, unit, display unit).
+CONTRACT = {
+    **{f"motor_speed_cmd[{i}]": ("input", "rad/s", "rpm") for i in range(1, 7)},
+    **{n: ("output", "m", None) for n in ("x", "y", "z")},
+    **{n: ("output", "m/s", None) for n in ("vx", "vy", "vz")},
+    **{n: ("output", "1", None) for n in ("q0", "q1", "q2", "q3")},
+    **{n: ("output", "rad", "deg") for n in ("roll", "pitch", "yaw")},
+    **{n: ("output", "rad/s", "deg/s") for n in ("p", "q", "r")},
+    **{f"motor_speed[{i}]": ("output", "rad/s", "rpm") for i in range(1, 7)},
+    "thrust": ("output", "N", None),
+    **{n: ("output", "N.m", None) for n in ("torque_roll", "torque_pitch", "torque_yaw")},
+    "mass": ("parameter", "kg", None),
+    "g": ("parameter", "m/s2", None),
+    "arm_length": ("parameter", "m", None),
+    **{n: ("parameter", "kg.m2", None) for n in ("Jxx", "Jyy", "Jzz", "J_r")},
+    **{n: ("parameter", "m", None) for n in ("x0", "y0", "z0")},
+    **{n: ("parameter", "rad", "deg") for n in ("roll0", "pitch0", "yaw0")},
+}
+
+FMI_FUNCTIONS = """GetTypesPlatform GetVersion SetDebugLogging Instantiate FreeInstance SetupExperiment
+EnterInitializationMode ExitInitializationMode Terminate Reset GetReal GetInteger GetBoolean GetString
+SetReal SetInteger SetBoolean SetString GetFMUstate SetFMUstate FreeFMUstate SerializedFMUstateSize
+SerializeFMUstate DeSerializeFMUstate GetDirectionalDerivative SetRealInputDerivatives
+GetRealOutputDerivatives DoStep CancelStep GetStatus GetRealStatus GetIntegerStatus GetBooleanStatus
+GetStringStatus""".split()
+
+
+def test_fmpy_validation_finds_no_problem(fmu_path):
+    assert validate_fmu(fmu_path) == []
+
+
+def test_interface_contract(model_description):
+    variables = {v.name: v for v in model_description.modelVariables}
+    for name, (causality, unit, display_unit) in CONTRACT.items():
+        v = variables[name]
+        assert v.causality == causality, name
+        assert v.unit == unit, name
+        assert v.displayUnit == display_unit, name
+        assert v.description, name
+    assert variables["control_mode"].type == "Integer"
+    assert model_description.variableNamingConvention == "structured"
+
+
+def test_every_real_has_a_defined_unit(model_description):
+    units = {u.name: {d.name for d in u.displayUnits} for u in model_description.unitDefinitions}
+    for v in model_description.modelVariables:
+        if v.type == "Real":
+            assert v.unit in units, v.name
+            assert v.displayUnit is None or v.displayUnit in units[v.unit], v.name
+
+
+def test_value_references_unique_per_type(model_description):
+    seen = set()
+    for v in model_description.modelVariables:
+        key = (v.type, v.valueReference)
+        assert key not in seen, v.name
+        seen.add(key)
+
+
+def test_structure_lists_exactly_the_outputs(model_description):
+    outputs = [v for v in model_description.modelVariables if v.causality == "output"]
+    assert [u.variable for u in model_description.outputs] == outputs
+    assert [u.variable for u in model_description.initialUnknowns] == outputs
+
+
+def test_start_values_are_the_binarys_defaults(slave_factory, model_description):
+    """The XML's start values come from the same table the binary reads."""
+    s = slave_factory()
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    for v in model_description.modelVariables:
+        if v.start is None:
+            continue
+        if v.type == "Real":
+            assert s.fmu.getReal([v.valueReference])[0] == float(v.start), v.name
+        elif v.type == "Integer":
+            assert s.fmu.getInteger([v.valueReference])[0] == int(v.start), v.name
+        elif v.type == "Boolean":
+            assert bool(s.fmu.getBoolean([v.valueReference])[0]) == (v.start in (True, "true")), v.name
+
+
+def test_exports_exactly_the_fmi_functions(unzipped):
+    library = f"{unzipped}/binaries/linux64/Hexacopter.so"
+    symbols = subprocess.run(["nm", "-D", "--defined-only", library], check=True, capture_output=True,
+                             text=True).stdout
+    exported = {line.split()[-1] for line in symbols.splitlines() if re.search(r" [TD] ", line)}
+    assert exported == {"fmi2" + f for f in FMI_FUNCTIONS}
+
+
+def test_archive_layout(fmu_path):
+    names = set(zipfile.ZipFile(fmu_path).namelist())
+    assert names == {"modelDescription.xml", "binaries/linux64/Hexacopter.so", "documentation/index.html"}
+    html = zipfile.ZipFile(fmu_path).read("documentation/index.html").decode()
+    for word in ("motor_speed_cmd[1]", "rad/s", "Frames", "(19)"):
+        assert word in html
