@@ -1,0 +1,74 @@
+"""The C side: the cbindgen header against the official FMI 2.0 headers, and a
+C importer under valgrind."""
+
+import os
+import pathlib
+import shutil
+import subprocess
+
+import fmpy
+import pytest
+
+from conftest import ROOT
+
+OFFICIAL = pathlib.Path(fmpy.__file__).parent / "c-code"
+HEADER = ROOT / "target/include/hexacopter_fmi2.h"
+
+
+def compile_with_official_headers(header_dir, tmp_path):
+    source = tmp_path / "check.c"
+    source.write_text('#include "fmi2Functions.h"\n#include "hexacopter_fmi2.h"\nint main(void) { return 0; }\n')
+    return subprocess.run(["gcc", "-std=c99", "-Wall", "-Werror", "-pedantic", "-fsyntax-only",
+                           f"-I{OFFICIAL}", f"-I{header_dir}", str(source)], capture_output=True, text=True)
+
+
+def test_header_matches_the_official_signatures(tmp_path):
+    text = HEADER.read_text()
+    assert text.count("fmi2") >= 34
+    result = compile_with_official_headers(HEADER.parent, tmp_path)
+    assert result.returncode == 0, result.stderr
+
+
+def test_header_check_catches_a_wrong_signature(tmp_path):
+    """Negative control: the same check fails once one parameter type is wrong."""
+    broken = HEADER.read_text().replace("fmi2Real communicationStepSize", "float communicationStepSize")
+    assert broken != HEADER.read_text()
+    (tmp_path / "hexacopter_fmi2.h").write_text(broken)
+    result = compile_with_official_headers(tmp_path, tmp_path)
+    assert result.returncode != 0
+    assert "conflicting types" in result.stderr
+
+
+@pytest.fixture(scope="module")
+def harness(tmp_path_factory):
+    exe = tmp_path_factory.mktemp("c") / "harness"
+    subprocess.run(["gcc", "-std=c99", "-O1", "-g", "-Wall", "-Werror", f"-I{OFFICIAL}",
+                    str(ROOT / "tests/c/harness.c"), "-o", str(exe), "-ldl"], check=True)
+    return exe
+
+
+def test_c_importer_runs(harness, unzipped, model_description, starts):
+    library = f"{unzipped}/binaries/linux64/Hexacopter.so"
+    out = subprocess.run([str(harness), library, model_description.guid], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    a = 6 * starts["C_T"] * 300.0**2 / starts["mass"] - starts["g"]
+    z = float(out.stdout.split("=")[1])
+    assert z == pytest.approx(0.5 * a * 1.0**2, rel=1e-8)
+    # The implausible-inertia warning arrived through "%s" intact.
+    assert "Jzz" in out.stderr and "%" not in out.stderr
+
+
+@pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")
+def test_c_importer_is_clean_under_valgrind(harness, unzipped, model_description):
+    library = f"{unzipped}/binaries/linux64/Hexacopter.so"
+    out = subprocess.run(["valgrind", "--leak-check=full", "--errors-for-leak-kinds=definite,indirect,possible",
+                          "--error-exitcode=1", str(harness), library, model_description.guid, "3"],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert "ERROR SUMMARY: 0 errors" in out.stderr
+
+
+def test_archive_is_reproducible(fmu_path):
+    before = pathlib.Path(fmu_path).read_bytes()
+    subprocess.run([os.environ.get("CARGO", "cargo"), "xtask", "fmu"], cwd=ROOT, check=True, capture_output=True)
+    assert pathlib.Path(fmu_path).read_bytes() == before

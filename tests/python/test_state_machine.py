@@ -1,0 +1,253 @@
+"""The standard's state machine and argument checks through fmpy's low-level
+FMU2Slave and ctypes: every illegal call returns fmi2Error, changes nothing,
+the process survives, and the log names the function and the cause."""
+
+import ctypes
+import math
+
+import pytest
+from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2ValueReference
+
+OK, WARNING, DISCARD, ERROR, FATAL = range(5)
+
+
+def in_state(slave, state, vrs):
+    """Brings a fresh slave into `state`."""
+    if state == "Instantiated":
+        return
+    slave.fmu.setupExperiment(startTime=0.0, stopTime=10.0)
+    slave.fmu.enterInitializationMode()
+    if state == "InitializationMode":
+        return
+    slave.fmu.exitInitializationMode()
+    if state == "StepComplete":
+        return
+    slave.fmu.doStep(0.0, 0.01)
+    slave.fmu.terminate()
+    assert state == "Terminated"
+
+
+ILLEGAL = {
+    "Instantiated": [("exitInitializationMode",), ("doStep", 0.0, 0.01), ("terminate",),
+                     ("getReal", [3]), ("cancelStep",)],
+    "InitializationMode": [("setupExperiment", None, 0.0), ("enterInitializationMode",),
+                           ("doStep", 0.0, 0.01), ("terminate",), ("cancelStep",)],
+    "StepComplete": [("setupExperiment", None, 0.0), ("enterInitializationMode",),
+                     ("exitInitializationMode",), ("cancelStep",)],
+    "Terminated": [("doStep", 0.01, 0.01), ("enterInitializationMode",), ("exitInitializationMode",),
+                   ("terminate",), ("setReal", [100], [1.0]), ("setupExperiment", None, 0.0)],
+}
+
+
+@pytest.mark.parametrize("state,call", [(s, c) for s, calls in ILLEGAL.items() for c in calls],
+                         ids=lambda x: x if isinstance(x, str) else x[0])
+def test_illegal_call_is_refused(slave_factory, vrs, state, call):
+    s = slave_factory()
+    in_state(s, state, vrs)
+    assert s.call(*call) == ERROR
+    assert s.logged("fmi2" + call[0][0].upper() + call[0][1:], f"not allowed in state {state}"), s.messages
+    assert s.formats == {b"%s"}
+
+
+def test_instance_still_works_after_refused_calls(slave_factory, vrs):
+    s = slave_factory()
+    assert s.call("doStep", 0.0, 0.01) == ERROR
+    in_state(s, "StepComplete", vrs)
+    assert s.call("doStep", 0.0, 0.01) == OK
+    assert s.fmu.getReal([vrs["z"]]) == [0.0]
+
+
+def test_unknown_value_reference(slave_factory, vrs):
+    s = slave_factory()
+    in_state(s, "StepComplete", vrs)
+    assert s.call("getReal", [vrs["z"], 9999]) == ERROR
+    assert s.logged("fmi2GetReal", "unknown Real value reference 9999")
+    assert s.call("setInteger", [4242], [1]) == ERROR
+    assert s.logged("fmi2SetInteger", "unknown Integer value reference 4242")
+    assert s.call("getString", [0]) == ERROR
+    assert s.logged("fmi2GetString", "unknown String value reference 0")
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_non_finite_input_is_refused_and_not_stored(slave_factory, vrs, bad):
+    s = slave_factory()
+    in_state(s, "StepComplete", vrs)
+    cmd = [vrs[f"motor_speed_cmd[{i}]"] for i in (1, 2)]
+    s.fmu.setReal(cmd, [100.0, 100.0])
+    assert s.call("setReal", cmd, [200.0, bad]) == ERROR
+    assert s.logged("fmi2SetReal", "motor_speed_cmd[2]", "not a finite number")
+    # Neither value of the refused call was stored.
+    assert s.fmu.getReal(cmd) == [100.0, 100.0]
+
+
+def test_writing_an_output_is_refused(slave_factory, vrs):
+    s = slave_factory()
+    in_state(s, "StepComplete", vrs)
+    assert s.call("setReal", [vrs["z"]], [5.0]) == ERROR
+    assert s.logged("fmi2SetReal", "cannot set z", "output")
+    assert s.fmu.getReal([vrs["z"]]) == [0.0]
+
+
+def test_fixed_parameter_after_initialization_is_refused(slave_factory, vrs):
+    s = slave_factory()
+    in_state(s, "StepComplete", vrs)
+    assert s.call("setReal", [vrs["mass"]], [7.0]) == ERROR
+    assert s.logged("fmi2SetReal", "cannot set mass", "fixed parameter", "StepComplete")
+    assert s.fmu.getReal([vrs["mass"]]) == [6.38]
+
+
+def test_integer_outside_its_range_is_refused(slave_factory, vrs):
+    s = slave_factory()
+    s.fmu.setupExperiment(startTime=0.0)
+    assert s.call("setInteger", [vrs["control_mode"]], [7]) == ERROR
+    assert s.logged("fmi2SetInteger", "control_mode", "outside")
+
+
+def test_invalid_parameter_is_reported_at_initialization(slave_factory, vrs):
+    s = slave_factory()
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    s.fmu.setReal([vrs["mass"]], [-1.0])
+    assert s.call("exitInitializationMode") == ERROR
+    assert s.logged("fmi2ExitInitializationMode", "mass", "-1", "> 0")
+    # Correcting it lets initialization finish; the paper's inertia is a warning.
+    s.fmu.setReal([vrs["mass"]], [6.38])
+    assert s.call("exitInitializationMode") == WARNING
+    assert s.logged("Jzz", "physically impossible")
+    assert s.call("doStep", 0.0, 0.01) == OK
+
+
+def test_implausible_inertia_is_only_a_warning(slave_factory, vrs):
+    s = slave_factory()
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    s.fmu.setReal([vrs["Jzz"]], [0.2])
+    assert s.call("exitInitializationMode") == OK
+    assert not s.messages
+
+
+def test_do_step_arguments(slave_factory, vrs):
+    s = slave_factory()
+    in_state(s, "StepComplete", vrs)  # stopTime 10
+    assert s.call("doStep", 0.5, 0.01) == ERROR
+    assert s.logged("fmi2DoStep", "currentCommunicationPoint = 0.5", "does not match")
+    assert s.call("doStep", 0.0, 0.0) == ERROR
+    assert s.call("doStep", 0.0, -1.0) == ERROR
+    assert s.logged("fmi2DoStep", "communicationStepSize = -1")
+    assert s.call("doStep", 0.0, 11.0) == ERROR
+    assert s.logged("fmi2DoStep", "stopTime")
+    assert s.call("doStep", 0.0, 10.0) == OK
+    assert s.fmu.getRealStatus(2) == 10.0  # fmi2LastSuccessfulTime
+
+
+def test_variable_step_sizes(slave_factory, vrs):
+    s = slave_factory()
+    in_state(s, "StepComplete", vrs)
+    t = 0.0
+    for h in (0.001, 0.0137, 0.5, 1e-6, 0.25):
+        assert s.call("doStep", t, h) == OK
+        t += h
+    assert s.fmu.getRealStatus(2) == pytest.approx(t, rel=1e-15)
+
+
+def test_status_queries(slave_factory, vrs):
+    s = slave_factory()
+    in_state(s, "StepComplete", vrs)
+    s.fmu.doStep(0.0, 0.25)
+    assert s.fmu.getRealStatus(2) == 0.25
+    assert s.fmu.getBooleanStatus(3) == 0  # fmi2Terminated: never asks to stop
+    assert s.call("getStatus", 0) == DISCARD  # no asynchronous steps
+    assert s.call("getRealStatus", 0) == DISCARD
+
+
+def test_reset_restores_defaults(slave_factory, vrs, starts):
+    s = slave_factory()
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    s.fmu.setReal([vrs["mass"], vrs["z0"], vrs["motor_speed_cmd[1]"]], [9.0, 3.0, 500.0])
+    s.fmu.exitInitializationMode()
+    s.fmu.doStep(0.0, 0.5)
+    s.fmu.reset()
+    in_state(s, "InitializationMode", vrs)
+    got = s.fmu.getReal([vrs["mass"], vrs["z0"], vrs["motor_speed_cmd[1]"], vrs["z"]])
+    assert got == [starts["mass"], starts["z0"], starts["motor_speed_cmd[1]"], 0.0]
+
+
+def test_set_debug_logging(slave_factory):
+    s = slave_factory()
+    assert s.call("setDebugLogging", True, ["logEvents", "logStatusError"]) == OK
+    assert s.call("setDebugLogging", True, ["logNonsense"]) == ERROR
+    assert s.logged("fmi2SetDebugLogging", "unknown log category 'logNonsense'")
+
+
+def test_switching_off_error_logging_silences_errors(slave_factory):
+    s = slave_factory()
+    s.fmu.setDebugLogging(False, ["logStatusError"])
+    assert s.call("doStep", 0.0, 0.01) == ERROR
+    assert not s.messages
+
+
+def test_null_arrays_are_refused(slave_factory, vrs):
+    s = slave_factory()
+    in_state(s, "StepComplete", vrs)
+    lib, c = s.fmu.dll, s.fmu.component
+    values = (fmi2Real * 2)()
+    refs = (fmi2ValueReference * 2)(vrs["x"], vrs["y"])
+    assert lib.fmi2GetReal(c, None, ctypes.c_size_t(2), values) == ERROR
+    assert s.logged("fmi2GetReal", "vr is NULL")
+    assert lib.fmi2SetReal(c, refs, ctypes.c_size_t(2), None) == ERROR
+    assert s.logged("fmi2SetReal", "value is NULL")
+    assert lib.fmi2GetReal(c, None, ctypes.c_size_t(0), None) == OK
+    assert lib.fmi2DoStep(None, fmi2Real(0.0), fmi2Real(0.01), 0) == ERROR
+    assert lib.fmi2GetRealStatus(c, 2, None) == ERROR
+
+
+def test_instantiate_checks_guid_and_type(model_description, unzipped):
+    from conftest import Slave
+
+    class WrongGuid(Slave):
+        pass
+
+    good = Slave(model_description, unzipped)
+    lib = good.fmu.dll
+    lib.fmi2Instantiate.restype = ctypes.c_void_p
+    callbacks = ctypes.byref(good.callbacks)
+    assert lib.fmi2Instantiate(b"a", 1, b"{wrong}", b"", callbacks, 0, 0) is None
+    assert good.logged("fmi2Instantiate", "fmuGUID {wrong} does not match")
+    guid = model_description.guid.encode()
+    assert lib.fmi2Instantiate(b"b", 7, guid, b"", callbacks, 0, 0) is None
+    assert good.logged("fmi2Instantiate", "fmuType = 7")
+    assert lib.fmi2Instantiate(b"", 1, guid, b"", callbacks, 0, 0) is None
+    assert good.logged("fmi2Instantiate", "instanceName")
+    assert lib.fmi2Instantiate(b"c", 1, guid, b"", None, 0, 0) is None
+    good.free()
+
+
+def test_logging_on_reports_events(slave_factory, vrs):
+    s = slave_factory(logging_on=True)
+    in_state(s, "StepComplete", vrs)
+    assert any(cat == "logEvents" for _, cat, _ in s.messages)
+    quiet = slave_factory(logging_on=False)
+    in_state(quiet, "StepComplete", vrs)
+    assert not any(cat == "logEvents" for _, cat, _ in quiet.messages)
+
+
+def test_two_instances_are_independent(slave_factory, vrs, starts):
+    heavy, light = slave_factory(name="heavy"), slave_factory(name="light")
+    for s, mass in ((heavy, 8.0), (light, 5.0)):
+        s.fmu.setupExperiment(startTime=0.0)
+        s.fmu.enterInitializationMode()
+        s.fmu.setReal([vrs["mass"]], [mass])
+        s.fmu.exitInitializationMode()
+        s.fmu.setReal([vrs[f"motor_speed_cmd[{i}]"] for i in range(1, 7)], [300.0] * 6)
+    t = 0.0
+    for _ in range(100):
+        heavy.fmu.doStep(t, 0.01)
+        light.fmu.doStep(t, 0.01)
+        t += 0.01
+    thrust = 6 * starts["C_T"] * 300.0**2
+    for s, mass in ((heavy, 8.0), (light, 5.0)):
+        a = thrust / mass - starts["g"]
+        z = s.fmu.getReal([vrs["z"]])[0]
+        expected = 0.5 * a * t**2 if a > 0 else 0.0
+        assert z == pytest.approx(expected, rel=1e-9, abs=1e-12)
