@@ -23,16 +23,28 @@ pub fn rk4_step<S: OdeState>(s: &S, h: f64, f: impl Fn(&S) -> S) -> S {
 /// `max_step` is taken as a full step, and one within 1e-9 of zero is dropped,
 /// so that sums of rounded communication steps don't create sliver steps and
 /// advancing 1 s at once is bit-identical to 1000 advances of 1 ms.
+///
+/// The number of full steps comes from one division rather than from repeated
+/// subtraction, whose round-off grows with the number of steps (on a 100 s call
+/// with 1 ms steps it shortened the last step by 1e-10 s, and on 1000 s it
+/// added a 1.7e-8 s sliver step).
 pub fn for_each_substep(duration: f64, max_step: f64, mut step: impl FnMut(f64)) {
     const SNAP: f64 = 1e-9;
-    let mut remaining = duration;
-    while remaining > max_step * (1.0 + SNAP) {
-        step(max_step);
-        remaining -= max_step;
+    let ratio = duration / max_step;
+    if ratio.is_nan() || ratio <= SNAP {
+        return;
     }
-    if (remaining - max_step).abs() <= SNAP * max_step {
+    let mut full = ratio.floor();
+    // Remaining fraction of a step, in [0, 1).
+    let mut rest = ratio - full;
+    if rest >= 1.0 - SNAP {
+        full += 1.0;
+        rest = 0.0;
+    }
+    for _ in 0..full as u64 {
         step(max_step);
-    } else if remaining > SNAP * max_step {
-        step(remaining);
+    }
+    if rest > SNAP {
+        step(duration - full * max_step);
     }
 }
