@@ -3,9 +3,12 @@
 //!
 //! Layers, each using only those below it:
 //! - [`model`]: the physics (rigid body, rotors, ground, RK4), no FMI, no controller.
+//! - [`control`]: the cascaded PID controller of paper section 4 and the rotor
+//!   allocation, on top of `model`'s types only, no FMI.
 
 #![warn(missing_docs)]
 
+pub mod control;
 pub mod fmi2;
 pub mod model;
 pub mod simulator;

@@ -1,16 +1,19 @@
-//! What one FMU instance simulates: the plant, its parameters and inputs, and
-//! the simulation time. Knows nothing of FMI.
+//! What one FMU instance simulates: the plant, the optional cascaded PID
+//! sampled on its own clock, their parameters and inputs, and the time.
+//! Knows nothing of FMI.
 
 use std::fmt;
 
 use nalgebra::Vector3;
 
+use crate::control::DEFAULT_SAMPLE_PERIOD;
+use crate::control::{CascadedPid, ControlMode, ControlOutput, Gains, Limits, Measurement, Setpoints};
 use crate::model::{
     Airframe, EulerAngles, Hexacopter, ParamError, ParamWarning, RigidBodyState, RotorSpeedError,
-    DEFAULT_MAX_STEP, ROTOR_COUNT,
+    DEFAULT_MAX_STEP,
 };
 
-/// Parameters fixed at initialization.
+/// Parameters, fixed at initialization unless noted.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Parameters {
     /// The airframe (paper Table 3, g = 9.81 by default).
@@ -23,8 +26,14 @@ pub struct Parameters {
     pub ground_contact: bool,
     /// Largest internal RK4 step (s).
     pub max_step: f64,
-    /// 0 = rotor speeds in.
-    pub control_mode: i32,
+    /// What the inputs command.
+    pub control_mode: ControlMode,
+    /// Controller gains (tunable: changes apply at the next sample).
+    pub gains: Gains,
+    /// Controller limits.
+    pub limits: Limits,
+    /// Controller sample period (s).
+    pub control_period: f64,
 }
 
 impl Default for Parameters {
@@ -35,16 +44,12 @@ impl Default for Parameters {
             attitude0: [0.0; 3],
             ground_contact: true,
             max_step: DEFAULT_MAX_STEP,
-            control_mode: 0,
+            control_mode: ControlMode::MotorSpeeds,
+            gains: Gains::default(),
+            limits: Limits::default(),
+            control_period: DEFAULT_SAMPLE_PERIOD,
         }
     }
-}
-
-/// Inputs, held constant over a communication step (zero-order hold).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Inputs {
-    /// Commanded rotor speeds (rad/s), motor 1..6.
-    pub motor_speed_cmd: [f64; ROTOR_COUNT],
 }
 
 /// Why the simulator cannot start or go on.
@@ -71,37 +76,56 @@ impl From<ParamError> for SimError {
     }
 }
 
+/// Relative tolerance (of the sample period) within which a time counts as a
+/// sample instant, so that communication points that are sums of rounded steps
+/// neither miss a sample nor create a sliver segment.
+const SAMPLE_TOLERANCE: f64 = 1e-9;
+
 /// The simulated system of one instance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Simulator {
-    /// Parameters; changes take effect at the next [`Simulator::initialize`].
+    /// Parameters; changes take effect at the next [`Simulator::initialize`]
+    /// (gains: at the next controller sample).
     pub params: Parameters,
-    /// Current inputs.
-    pub inputs: Inputs,
+    /// Current inputs: rotor speed commands (mode 0) and set points (modes 1, 2).
+    pub inputs: Setpoints,
     plant: Hexacopter,
+    controller: CascadedPid,
+    /// What the controller decided at its last sample.
+    control: ControlOutput,
+    start_time: f64,
+    /// Index of the next controller sample, due at start_time + k * control_period.
+    next_sample: u64,
     time: f64,
 }
 
 impl Default for Simulator {
     fn default() -> Self {
         let params = Parameters::default();
-        let plant = build_plant(&params).expect("default parameters are valid").0;
+        let (plant, controller) = build(&params).expect("default parameters are valid").0;
         Self {
             params,
-            inputs: Inputs::default(),
+            inputs: Setpoints::default(),
             plant,
+            controller,
+            control: ControlOutput::default(),
+            start_time: 0.0,
+            next_sample: 0,
             time: 0.0,
         }
     }
 }
 
-fn build_plant(params: &Parameters) -> Result<(Hexacopter, Vec<ParamWarning>), ParamError> {
-    for (name, value) in ["x0", "y0", "z0", "roll0", "pitch0", "yaw0"]
+type Built = ((Hexacopter, CascadedPid), Vec<ParamWarning>);
+
+fn build(params: &Parameters) -> Result<Built, ParamError> {
+    let pose = params.position0.iter().chain(&params.attitude0);
+    for (name, &value) in ["x0", "y0", "z0", "roll0", "pitch0", "yaw0"]
         .into_iter()
-        .zip(params.position0.iter().chain(&params.attitude0))
+        .zip(pose)
     {
         if !value.is_finite() {
-            return Err(ParamError::NotFinite { name, value: *value });
+            return Err(ParamError::NotFinite { name, value });
         }
     }
     if params.ground_contact && params.position0[2] < 0.0 {
@@ -109,6 +133,12 @@ fn build_plant(params: &Parameters) -> Result<(Hexacopter, Vec<ParamWarning>), P
         return Err(ParamError::Negative {
             name: "z0",
             value: params.position0[2],
+        });
+    }
+    if !(params.control_period.is_finite() && params.control_period > 0.0) {
+        return Err(ParamError::NotPositive {
+            name: "control_period",
+            value: params.control_period,
         });
     }
     let [roll, pitch, yaw] = params.attitude0;
@@ -119,29 +149,80 @@ fn build_plant(params: &Parameters) -> Result<(Hexacopter, Vec<ParamWarning>), P
     let (mut plant, warnings) = Hexacopter::new(params.airframe, state)?;
     plant.set_max_step(params.max_step)?;
     plant.ground.enabled = params.ground_contact;
-    Ok((plant, warnings))
+    let mut controller =
+        CascadedPid::with_allocation(&params.airframe, plant.allocation(), params.gains, params.limits);
+    controller.set_mode(params.control_mode);
+    Ok(((plant, controller), warnings))
 }
 
 impl Simulator {
-    /// Builds the plant from the parameters and sets the clock; returns warnings
-    /// about implausible parameters, or the first invalid one.
+    /// Builds the plant and the controller from the parameters and starts the
+    /// clocks at `start_time` (s); returns warnings about implausible
+    /// parameters, or the first invalid one.
     pub fn initialize(&mut self, start_time: f64) -> Result<Vec<ParamWarning>, SimError> {
-        let (plant, warnings) = build_plant(&self.params)?;
+        let ((plant, controller), warnings) = build(&self.params)?;
         self.plant = plant;
+        self.controller = controller;
+        self.control = ControlOutput::default();
+        self.start_time = start_time;
+        self.next_sample = 0;
         self.time = start_time;
         Ok(warnings)
     }
 
-    /// Advances from `time` (s), the caller's view of the current time, by
-    /// `h` (s) with the current inputs. Taking the caller's time, rather than
-    /// summing steps, keeps the clock free of accumulated round-off.
+    /// Advances from `time` (s), the caller's view of the current time, by `h`
+    /// (s). In mode 0 the rotor speed commands are held over the step; in
+    /// modes 1 and 2 the controller runs at every sample instant in
+    /// [time, time + h) and its rotor speeds are held until the next one, so
+    /// the trajectory does not depend on how the caller splits time into steps.
     pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
-        self.plant
-            .set_rotor_speeds(&self.inputs.motor_speed_cmd)
-            .map_err(SimError::Input)?;
-        self.plant.advance(h);
-        self.time = time + h;
+        let end = time + h;
+        if self.params.control_mode == ControlMode::MotorSpeeds {
+            self.plant
+                .set_rotor_speeds(&self.inputs.motor_speeds)
+                .map_err(SimError::Input)?;
+            self.plant.advance(h);
+        } else {
+            let period = self.params.control_period;
+            let tolerance = SAMPLE_TOLERANCE * period;
+            let mut t = time;
+            loop {
+                let sample_time = self.start_time + self.next_sample as f64 * period;
+                if sample_time <= t + tolerance {
+                    self.sample();
+                    continue;
+                }
+                if t >= end - tolerance {
+                    break;
+                }
+                let target = if sample_time < end - tolerance {
+                    sample_time
+                } else {
+                    end
+                };
+                self.plant.advance(target - t);
+                t = target;
+            }
+        }
+        self.time = end;
         Ok(())
+    }
+
+    /// One controller sample at the current state.
+    fn sample(&mut self) {
+        let measurement = Measurement::from_state(self.plant.state());
+        self.control = self
+            .controller
+            .update(&measurement, &self.inputs, self.params.control_period);
+        // The allocation never returns a non-finite speed.
+        let _ = self.plant.set_rotor_speeds(&self.control.rotor_speeds);
+        self.next_sample += 1;
+    }
+
+    /// Changes gains (tunable parameters) between samples.
+    pub fn set_gains(&mut self, change: impl FnOnce(&mut Gains)) {
+        change(&mut self.params.gains);
+        self.controller.set_gains(self.params.gains);
     }
 
     /// Simulation time (s).
@@ -162,5 +243,11 @@ impl Simulator {
     /// ZYX Euler angles of the current attitude (rad).
     pub fn euler_angles(&self) -> EulerAngles {
         self.plant.euler_angles()
+    }
+
+    /// What the controller decided at its last sample (zero before the first
+    /// sample and in mode 0).
+    pub fn control(&self) -> &ControlOutput {
+        &self.control
     }
 }

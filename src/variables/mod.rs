@@ -132,3 +132,166 @@ pub trait FmuModel: Clone + Default + 'static {
     /// The model's time (s).
     fn time(&self) -> f64;
 }
+
+impl<M> Variable<M> {
+    fn new(
+        name: impl Into<Cow<'static, str>>,
+        value_reference: u32,
+        causality: Causality,
+        variability: Variability,
+        description: impl Into<Cow<'static, str>>,
+        access: Access<M>,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            value_reference,
+            description: description.into(),
+            causality,
+            variability,
+            unit: "1",
+            display_unit: None,
+            min: None,
+            max: None,
+            access,
+        }
+    }
+
+    /// A continuous Real output.
+    pub fn output(
+        name: impl Into<Cow<'static, str>>,
+        value_reference: u32,
+        unit: &'static str,
+        description: impl Into<Cow<'static, str>>,
+        get: fn(&M) -> f64,
+    ) -> Self {
+        let access = Access::Real { get, set: None };
+        Self {
+            unit,
+            ..Self::new(
+                name,
+                value_reference,
+                Causality::Output,
+                Variability::Continuous,
+                description,
+                access,
+            )
+        }
+    }
+
+    /// A continuous Real input.
+    pub fn input(
+        name: impl Into<Cow<'static, str>>,
+        value_reference: u32,
+        unit: &'static str,
+        description: impl Into<Cow<'static, str>>,
+        get: fn(&M) -> f64,
+        set: fn(&mut M, f64),
+    ) -> Self {
+        let access = Access::Real { get, set: Some(set) };
+        Self {
+            unit,
+            ..Self::new(
+                name,
+                value_reference,
+                Causality::Input,
+                Variability::Continuous,
+                description,
+                access,
+            )
+        }
+    }
+
+    /// A fixed Real parameter (see [`Variable::tunable`]).
+    pub fn parameter(
+        name: &'static str,
+        value_reference: u32,
+        unit: &'static str,
+        description: &'static str,
+        get: fn(&M) -> f64,
+        set: fn(&mut M, f64),
+    ) -> Self {
+        let access = Access::Real { get, set: Some(set) };
+        Self {
+            unit,
+            ..Self::new(
+                name,
+                value_reference,
+                Causality::Parameter,
+                Variability::Fixed,
+                description,
+                access,
+            )
+        }
+    }
+
+    /// A fixed Integer parameter.
+    pub fn integer_parameter(
+        name: &'static str,
+        value_reference: u32,
+        description: &'static str,
+        get: fn(&M) -> i32,
+        set: fn(&mut M, i32),
+    ) -> Self {
+        let access = Access::Integer { get, set: Some(set) };
+        Self::new(
+            name,
+            value_reference,
+            Causality::Parameter,
+            Variability::Fixed,
+            description,
+            access,
+        )
+    }
+
+    /// A fixed Boolean parameter.
+    pub fn boolean_parameter(
+        name: &'static str,
+        value_reference: u32,
+        description: &'static str,
+        get: fn(&M) -> bool,
+        set: fn(&mut M, bool),
+    ) -> Self {
+        let access = Access::Boolean { get, set: Some(set) };
+        Self::new(
+            name,
+            value_reference,
+            Causality::Parameter,
+            Variability::Fixed,
+            description,
+            access,
+        )
+    }
+
+    /// With a display unit.
+    pub fn display(self, display_unit: &'static str) -> Self {
+        Self {
+            display_unit: Some(display_unit),
+            ..self
+        }
+    }
+
+    /// With admissible values [min, max], checked on every set.
+    pub fn range(self, min: f64, max: f64) -> Self {
+        Self {
+            min: Some(min),
+            max: Some(max),
+            ..self
+        }
+    }
+
+    /// With a lower bound, checked on every set.
+    pub fn at_least(self, min: f64) -> Self {
+        Self {
+            min: Some(min),
+            ..self
+        }
+    }
+
+    /// Changeable during the simulation, between steps.
+    pub fn tunable(self) -> Self {
+        Self {
+            variability: Variability::Tunable,
+            ..self
+        }
+    }
+}

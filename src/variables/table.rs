@@ -1,422 +1,514 @@
 //! The hexacopter's variable table (names fixed by docs/interface.md).
 
-use super::{Access, Causality, FmuModel, Variability, Variable};
+use super::{FmuModel, Variable};
+use crate::control::ControlMode;
 use crate::simulator::Simulator;
 
 /// The FMU's modelIdentifier: the name of its shared library.
 pub const MODEL_IDENTIFIER: &str = "Hexacopter";
 
 type S = Simulator;
+type V = Variable<S>;
 
-fn variable(
-    name: impl Into<std::borrow::Cow<'static, str>>,
-    value_reference: u32,
-    causality: Causality,
-    variability: Variability,
-    unit: &'static str,
-    display_unit: Option<&'static str>,
-    description: impl Into<std::borrow::Cow<'static, str>>,
-    access: Access<S>,
-) -> Variable<S> {
-    Variable {
-        name: name.into(),
-        value_reference,
-        description: description.into(),
-        causality,
-        variability,
-        unit,
-        display_unit,
-        min: None,
-        max: None,
-        access,
-    }
-}
-
-fn output(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    display: Option<&'static str>,
-    description: &'static str,
-    get: fn(&S) -> f64,
-) -> Variable<S> {
-    let access = Access::Real { get, set: None };
-    variable(
-        name,
-        vr,
-        Causality::Output,
-        Variability::Continuous,
-        unit,
-        display,
-        description,
-        access,
-    )
-}
-
-fn parameter(
-    name: &'static str,
-    vr: u32,
-    unit: &'static str,
-    display: Option<&'static str>,
-    description: &'static str,
-    get: fn(&S) -> f64,
-    set: fn(&mut S, f64),
-) -> Variable<S> {
-    let access = Access::Real { get, set: Some(set) };
-    variable(
-        name,
-        vr,
-        Causality::Parameter,
-        Variability::Fixed,
-        unit,
-        display,
-        description,
-        access,
-    )
-}
-
-/// Six variables `name[1]`..`name[6]`, one per motor, from per-index accessors.
+/// Six variables `name[1]`..`name[6]`, one per motor. `$i` names the 0-based
+/// motor index inside the accessor expressions.
 macro_rules! per_motor {
-    ($name:literal, $vr:expr, $causality:expr, $unit:literal, $display:expr, $desc:literal,
-     |$s:ident, $i:ident| $get:expr, $set:expr) => {{
+    ($constructor:ident, $name:literal, $vr:expr, $unit:literal, $desc:literal, |$s:ident, $i:ident| $get:expr
+     $(, |$t:ident, $x:ident| $set:expr)?) => {{
         macro_rules! at {
             ($k:literal) => {{
                 const $i: usize = $k;
-                variable(
+                V::$constructor(
                     format!("{}[{}]", $name, $k + 1),
                     $vr + $k as u32,
-                    $causality,
-                    Variability::Continuous,
                     $unit,
-                    $display,
                     format!("{}, motor {}", $desc, $k + 1),
-                    Access::Real {
-                        get: |$s: &S| $get,
-                        set: $set,
-                    },
+                    |$s: &S| $get,
+                    $(|$t: &mut S, $x: f64| $set,)?
                 )
+                .display("rpm")
             }};
         }
         [at!(0), at!(1), at!(2), at!(3), at!(4), at!(5)]
     }};
 }
 
-impl FmuModel for Simulator {
-    fn variables() -> Vec<Variable<S>> {
-        use Causality::*;
-        // No `time` variable: FMI Library (libcosim's loader) rejects an
-        // independent variable without a start value, which FMI 2.0 requires.
-        let mut v = Vec::new();
-        v.extend([
-            output("x", 1, "m", None, "Position x, earth frame (z up)", |s| {
-                s.state().position.x
-            }),
-            output("y", 2, "m", None, "Position y, earth frame (z up)", |s| {
-                s.state().position.y
-            }),
-            output("z", 3, "m", None, "Altitude z, earth frame (z up)", |s| {
-                s.state().position.z
-            }),
-            output("vx", 4, "m/s", None, "Velocity x, earth frame", |s| {
-                s.state().velocity.x
-            }),
-            output("vy", 5, "m/s", None, "Velocity y, earth frame", |s| {
-                s.state().velocity.y
-            }),
-            output("vz", 6, "m/s", None, "Velocity z, earth frame", |s| {
-                s.state().velocity.z
-            }),
-            output(
-                "q0",
-                7,
-                "1",
-                None,
-                "Attitude quaternion body->earth, scalar part",
-                |s| s.state().attitude.w,
-            ),
-            output(
-                "q1",
-                8,
-                "1",
-                None,
-                "Attitude quaternion body->earth, x part",
-                |s| s.state().attitude.i,
-            ),
-            output(
-                "q2",
-                9,
-                "1",
-                None,
-                "Attitude quaternion body->earth, y part",
-                |s| s.state().attitude.j,
-            ),
-            output(
-                "q3",
-                10,
-                "1",
-                None,
-                "Attitude quaternion body->earth, z part",
-                |s| s.state().attitude.k,
-            ),
-            output("roll", 11, "rad", Some("deg"), "Roll angle, ZYX Euler", |s| {
-                s.euler_angles().roll
-            }),
-            output("pitch", 12, "rad", Some("deg"), "Pitch angle, ZYX Euler", |s| {
-                s.euler_angles().pitch
-            }),
-            output("yaw", 13, "rad", Some("deg"), "Yaw angle, ZYX Euler", |s| {
-                s.euler_angles().yaw
-            }),
-            output("p", 14, "rad/s", Some("deg/s"), "Roll rate, body x", |s| {
-                s.state().rates.x
-            }),
-            output("q", 15, "rad/s", Some("deg/s"), "Pitch rate, body y", |s| {
-                s.state().rates.y
-            }),
-            output("r", 16, "rad/s", Some("deg/s"), "Yaw rate, body z", |s| {
-                s.state().rates.z
-            }),
-        ]);
-        v.extend(per_motor!(
-            "motor_speed",
-            17,
-            Output,
+/// A tunable controller gain: `gain!(name, vr, unit, description, field.path)`
+/// reads and writes `params.gains.field.path`.
+macro_rules! gain {
+    ($name:literal, $vr:expr, $unit:literal, $desc:literal, $($field:ident).+) => {
+        V::parameter($name, $vr, $unit, $desc, |s| s.params.gains.$($field).+, |s, x| {
+            s.set_gains(|g| g.$($field).+ = x)
+        })
+        .at_least(0.0)
+        .tunable()
+    };
+}
+
+fn outputs() -> Vec<V> {
+    let mut v = vec![
+        V::output("x", 1, "m", "Position x, earth frame (z up)", |s| {
+            s.state().position.x
+        }),
+        V::output("y", 2, "m", "Position y, earth frame (z up)", |s| {
+            s.state().position.y
+        }),
+        V::output("z", 3, "m", "Altitude z, earth frame (z up)", |s| {
+            s.state().position.z
+        }),
+        V::output("vx", 4, "m/s", "Velocity x, earth frame", |s| {
+            s.state().velocity.x
+        }),
+        V::output("vy", 5, "m/s", "Velocity y, earth frame", |s| {
+            s.state().velocity.y
+        }),
+        V::output("vz", 6, "m/s", "Velocity z, earth frame", |s| {
+            s.state().velocity.z
+        }),
+        V::output(
+            "q0",
+            7,
+            "1",
+            "Attitude quaternion body->earth, scalar part",
+            |s| s.state().attitude.w,
+        ),
+        V::output("q1", 8, "1", "Attitude quaternion body->earth, x part", |s| {
+            s.state().attitude.i
+        }),
+        V::output("q2", 9, "1", "Attitude quaternion body->earth, y part", |s| {
+            s.state().attitude.j
+        }),
+        V::output("q3", 10, "1", "Attitude quaternion body->earth, z part", |s| {
+            s.state().attitude.k
+        }),
+        V::output("roll", 11, "rad", "Roll angle, ZYX Euler", |s| {
+            s.euler_angles().roll
+        })
+        .display("deg"),
+        V::output("pitch", 12, "rad", "Pitch angle, ZYX Euler", |s| {
+            s.euler_angles().pitch
+        })
+        .display("deg"),
+        V::output("yaw", 13, "rad", "Yaw angle, ZYX Euler", |s| s.euler_angles().yaw).display("deg"),
+        V::output("p", 14, "rad/s", "Roll rate, body x", |s| s.state().rates.x).display("deg/s"),
+        V::output("q", 15, "rad/s", "Pitch rate, body y", |s| s.state().rates.y).display("deg/s"),
+        V::output("r", 16, "rad/s", "Yaw rate, body z", |s| s.state().rates.z).display("deg/s"),
+    ];
+    v.extend(per_motor!(
+        output,
+        "motor_speed",
+        17,
+        "rad/s",
+        "Rotor speed applied (after clamping)",
+        |s, I| { s.plant().rotor_speeds()[I] }
+    ));
+    v.extend([
+        V::output("thrust", 23, "N", "Total thrust along body z, eq. (17)", |s| {
+            s.plant().wrench().thrust
+        }),
+        V::output(
+            "torque_roll",
+            24,
+            "N.m",
+            "Roll torque about body x, eq. (18)",
+            |s| s.plant().wrench().torque.x,
+        ),
+        V::output(
+            "torque_pitch",
+            25,
+            "N.m",
+            "Pitch torque about body y, eq. (19)",
+            |s| s.plant().wrench().torque.y,
+        ),
+        V::output(
+            "torque_yaw",
+            26,
+            "N.m",
+            "Yaw torque about body z, eq. (21)",
+            |s| s.plant().wrench().torque.z,
+        ),
+        V::output(
+            "thrust_cmd",
+            27,
+            "N",
+            "Thrust the controller asks for, before allocation (modes 1, 2)",
+            |s| s.control().wrench.thrust,
+        ),
+        V::output(
+            "torque_roll_cmd",
+            28,
+            "N.m",
+            "Roll torque the controller asks for (modes 1, 2)",
+            |s| s.control().wrench.torque.x,
+        ),
+        V::output(
+            "torque_pitch_cmd",
+            29,
+            "N.m",
+            "Pitch torque the controller asks for (modes 1, 2)",
+            |s| s.control().wrench.torque.y,
+        ),
+        V::output(
+            "torque_yaw_cmd",
+            30,
+            "N.m",
+            "Yaw torque the controller asks for (modes 1, 2)",
+            |s| s.control().wrench.torque.z,
+        ),
+        V::output(
+            "roll_cmd",
+            31,
+            "rad",
+            "Roll set point used, after the tilt limit (modes 1, 2)",
+            |s| s.control().attitude_ref.roll,
+        )
+        .display("deg"),
+        V::output(
+            "pitch_cmd",
+            32,
+            "rad",
+            "Pitch set point used, after the tilt limit (modes 1, 2)",
+            |s| s.control().attitude_ref.pitch,
+        )
+        .display("deg"),
+        V::output("yaw_cmd", 33, "rad", "Yaw set point used (modes 1, 2)", |s| {
+            s.control().attitude_ref.yaw
+        })
+        .display("deg"),
+        V::output(
+            "vx_cmd",
+            34,
+            "m/s",
+            "Velocity x set point of the position loop (mode 2)",
+            |s| s.control().velocity_ref.x,
+        ),
+        V::output(
+            "vy_cmd",
+            35,
+            "m/s",
+            "Velocity y set point of the position loop (mode 2)",
+            |s| s.control().velocity_ref.y,
+        ),
+        V::output(
+            "vz_cmd",
+            36,
+            "m/s",
+            "Velocity z set point of the altitude loop (modes 1, 2)",
+            |s| s.control().velocity_ref.z,
+        ),
+        V::output("x_error", 37, "m", "Tracking error x_ref - x", |s| {
+            s.inputs.x - s.state().position.x
+        }),
+        V::output("y_error", 38, "m", "Tracking error y_ref - y", |s| {
+            s.inputs.y - s.state().position.y
+        }),
+        V::output("z_error", 39, "m", "Tracking error z_ref - z", |s| {
+            s.inputs.z - s.state().position.z
+        }),
+    ]);
+    v
+}
+
+fn inputs() -> Vec<V> {
+    let mut v: Vec<V> = per_motor!(
+        input,
+        "motor_speed_cmd",
+        100,
+        "rad/s",
+        "Commanded rotor speed (control_mode 0), clamped to [0, motor_speed_max]",
+        |s, I| s.inputs.motor_speeds[I],
+        |s, w| s.inputs.motor_speeds[I] = w
+    )
+    .into();
+    v.extend([
+        V::input(
+            "roll_ref",
+            106,
+            "rad",
+            "Roll set point (control_mode 1)",
+            |s| s.inputs.roll,
+            |s, x| s.inputs.roll = x,
+        )
+        .display("deg"),
+        V::input(
+            "pitch_ref",
+            107,
+            "rad",
+            "Pitch set point (control_mode 1)",
+            |s| s.inputs.pitch,
+            |s, x| s.inputs.pitch = x,
+        )
+        .display("deg"),
+        V::input(
+            "yaw_ref",
+            108,
+            "rad",
+            "Yaw set point (control_modes 1, 2)",
+            |s| s.inputs.yaw,
+            |s, x| s.inputs.yaw = x,
+        )
+        .display("deg"),
+        V::input(
+            "x_ref",
+            109,
+            "m",
+            "Position x set point, earth frame (control_mode 2)",
+            |s| s.inputs.x,
+            |s, x| s.inputs.x = x,
+        ),
+        V::input(
+            "y_ref",
+            110,
+            "m",
+            "Position y set point, earth frame (control_mode 2)",
+            |s| s.inputs.y,
+            |s, x| s.inputs.y = x,
+        ),
+        V::input(
+            "z_ref",
+            111,
+            "m",
+            "Altitude set point, earth frame (control_modes 1, 2)",
+            |s| s.inputs.z,
+            |s, x| s.inputs.z = x,
+        ),
+    ]);
+    v
+}
+
+fn airframe_parameters() -> Vec<V> {
+    vec![
+        V::parameter(
+            "mass",
+            200,
+            "kg",
+            "Total mass m (Table 3)",
+            |s| s.params.airframe.mass,
+            |s, x| s.params.airframe.mass = x,
+        ),
+        V::parameter(
+            "g",
+            201,
+            "m/s2",
+            "Gravitational acceleration (the paper's Table 3 prints 9.98)",
+            |s| s.params.airframe.g,
+            |s, x| s.params.airframe.g = x,
+        ),
+        V::parameter(
+            "arm_length",
+            202,
+            "m",
+            "Arm length l, centre to rotor hub",
+            |s| s.params.airframe.arm_length,
+            |s, x| s.params.airframe.arm_length = x,
+        ),
+        V::parameter(
+            "C_T",
+            203,
+            "N.s2/rad2",
+            "Thrust coefficient, T_i = C_T w_i^2",
+            |s| s.params.airframe.c_t,
+            |s, x| s.params.airframe.c_t = x,
+        )
+        .display("N/rpm2"),
+        V::parameter(
+            "C_tau",
+            204,
+            "N.m.s2/rad2",
+            "Rotor drag torque coefficient, tau_i = C_tau w_i^2",
+            |s| s.params.airframe.c_tau,
+            |s, x| s.params.airframe.c_tau = x,
+        )
+        .display("N.m/rpm2"),
+        V::parameter(
+            "Jxx",
+            205,
+            "kg.m2",
+            "Moment of inertia about body x",
+            |s| s.params.airframe.inertia[0],
+            |s, x| s.params.airframe.inertia[0] = x,
+        ),
+        V::parameter(
+            "Jyy",
+            206,
+            "kg.m2",
+            "Moment of inertia about body y",
+            |s| s.params.airframe.inertia[1],
+            |s, x| s.params.airframe.inertia[1] = x,
+        ),
+        V::parameter(
+            "Jzz",
+            207,
+            "kg.m2",
+            "Moment of inertia about body z",
+            |s| s.params.airframe.inertia[2],
+            |s, x| s.params.airframe.inertia[2] = x,
+        ),
+        V::parameter(
+            "J_r",
+            208,
+            "kg.m2",
+            "Rotational inertia of one rotor with its propeller",
+            |s| s.params.airframe.rotor_inertia,
+            |s, x| s.params.airframe.rotor_inertia = x,
+        ),
+        V::parameter(
+            "motor_speed_max",
+            209,
             "rad/s",
-            Some("rpm"),
-            "Rotor speed applied (after clamping)",
-            |s, I| s.plant().rotor_speeds()[I],
-            None
-        ));
-        v.extend([
-            output(
-                "thrust",
-                23,
-                "N",
-                None,
-                "Total thrust along body z, eq. (17)",
-                |s| s.plant().wrench().thrust,
-            ),
-            output(
-                "torque_roll",
-                24,
-                "N.m",
-                None,
-                "Roll torque, body x, eq. (18)",
-                |s| s.plant().wrench().torque.x,
-            ),
-            output(
-                "torque_pitch",
-                25,
-                "N.m",
-                None,
-                "Pitch torque, body y, eq. (19)",
-                |s| s.plant().wrench().torque.y,
-            ),
-            output(
-                "torque_yaw",
-                26,
-                "N.m",
-                None,
-                "Yaw torque, body z, eq. (21)",
-                |s| s.plant().wrench().torque.z,
-            ),
-        ]);
-        v.extend(per_motor!(
-            "motor_speed_cmd",
-            100,
-            Input,
-            "rad/s",
-            Some("rpm"),
-            "Commanded rotor speed (control_mode 0), clamped to [0, motor_speed_max]",
-            |s, I| s.inputs.motor_speed_cmd[I],
-            Some(|s: &mut S, w| s.inputs.motor_speed_cmd[I] = w)
-        ));
-        v.extend([
-            parameter(
-                "mass",
-                200,
-                "kg",
-                None,
-                "Total mass m (Table 3)",
-                |s| s.params.airframe.mass,
-                |s, x| s.params.airframe.mass = x,
-            ),
-            parameter(
-                "g",
-                201,
-                "m/s2",
-                None,
-                "Gravitational acceleration (paper's Table 3: 9.98)",
-                |s| s.params.airframe.g,
-                |s, x| s.params.airframe.g = x,
-            ),
-            parameter(
-                "arm_length",
-                202,
-                "m",
-                None,
-                "Arm length l, centre to rotor hub",
-                |s| s.params.airframe.arm_length,
-                |s, x| s.params.airframe.arm_length = x,
-            ),
-            parameter(
-                "C_T",
-                203,
-                "N.s2/rad2",
-                Some("N/rpm2"),
-                "Thrust coefficient, T_i = C_T w_i^2",
-                |s| s.params.airframe.c_t,
-                |s, x| s.params.airframe.c_t = x,
-            ),
-            parameter(
-                "C_tau",
-                204,
-                "N.m.s2/rad2",
-                Some("N.m/rpm2"),
-                "Rotor drag torque coefficient",
-                |s| s.params.airframe.c_tau,
-                |s, x| s.params.airframe.c_tau = x,
-            ),
-            parameter(
-                "Jxx",
-                205,
-                "kg.m2",
-                None,
-                "Moment of inertia about body x",
-                |s| s.params.airframe.inertia[0],
-                |s, x| s.params.airframe.inertia[0] = x,
-            ),
-            parameter(
-                "Jyy",
-                206,
-                "kg.m2",
-                None,
-                "Moment of inertia about body y",
-                |s| s.params.airframe.inertia[1],
-                |s, x| s.params.airframe.inertia[1] = x,
-            ),
-            parameter(
-                "Jzz",
-                207,
-                "kg.m2",
-                None,
-                "Moment of inertia about body z",
-                |s| s.params.airframe.inertia[2],
-                |s, x| s.params.airframe.inertia[2] = x,
-            ),
-            parameter(
-                "J_r",
-                208,
-                "kg.m2",
-                None,
-                "Rotational inertia of one rotor",
-                |s| s.params.airframe.rotor_inertia,
-                |s, x| s.params.airframe.rotor_inertia = x,
-            ),
-            parameter(
-                "motor_speed_max",
-                209,
-                "rad/s",
-                Some("rpm"),
-                "Rotor speed limit",
-                |s| s.params.airframe.motor_speed_max,
-                |s, x| s.params.airframe.motor_speed_max = x,
-            ),
-            parameter(
-                "x0",
-                210,
-                "m",
-                None,
-                "Initial position x",
-                |s| s.params.position0[0],
-                |s, x| s.params.position0[0] = x,
-            ),
-            parameter(
-                "y0",
-                211,
-                "m",
-                None,
-                "Initial position y",
-                |s| s.params.position0[1],
-                |s, x| s.params.position0[1] = x,
-            ),
-            parameter(
-                "z0",
-                212,
-                "m",
-                None,
-                "Initial altitude z (>= 0 with ground contact)",
-                |s| s.params.position0[2],
-                |s, x| s.params.position0[2] = x,
-            ),
-            parameter(
-                "roll0",
-                213,
-                "rad",
-                Some("deg"),
-                "Initial roll angle",
-                |s| s.params.attitude0[0],
-                |s, x| s.params.attitude0[0] = x,
-            ),
-            parameter(
-                "pitch0",
-                214,
-                "rad",
-                Some("deg"),
-                "Initial pitch angle",
-                |s| s.params.attitude0[1],
-                |s, x| s.params.attitude0[1] = x,
-            ),
-            parameter(
-                "yaw0",
-                215,
-                "rad",
-                Some("deg"),
-                "Initial yaw angle",
-                |s| s.params.attitude0[2],
-                |s, x| s.params.attitude0[2] = x,
-            ),
-            parameter(
-                "integrator_max_step",
-                216,
-                "s",
-                Some("ms"),
-                "Largest internal RK4 step; steps are split into sub-steps no longer than this",
-                |s| s.params.max_step,
-                |s, x| s.params.max_step = x,
-            ),
-        ]);
-        v.push(Variable {
-            min: Some(0.0),
-            max: Some(0.0),
-            ..variable(
-                "control_mode",
-                0,
-                Parameter,
-                Variability::Fixed,
-                "1",
-                None,
-                "0 = motor speeds in (motor_speed_cmd)",
-                Access::Integer {
-                    get: |s| s.params.control_mode,
-                    set: Some(|s, m| s.params.control_mode = m),
-                },
-            )
-        });
-        v.push(variable(
+            "Rotor speed limit (default: thrust-to-weight 2.56)",
+            |s| s.params.airframe.motor_speed_max,
+            |s, x| s.params.airframe.motor_speed_max = x,
+        )
+        .display("rpm"),
+    ]
+}
+
+fn initial_pose_and_solver() -> Vec<V> {
+    vec![
+        V::parameter(
+            "x0",
+            210,
+            "m",
+            "Initial position x",
+            |s| s.params.position0[0],
+            |s, x| s.params.position0[0] = x,
+        ),
+        V::parameter(
+            "y0",
+            211,
+            "m",
+            "Initial position y",
+            |s| s.params.position0[1],
+            |s, x| s.params.position0[1] = x,
+        ),
+        V::parameter(
+            "z0",
+            212,
+            "m",
+            "Initial altitude z (>= 0 with ground contact)",
+            |s| s.params.position0[2],
+            |s, x| s.params.position0[2] = x,
+        ),
+        V::parameter(
+            "roll0",
+            213,
+            "rad",
+            "Initial roll angle",
+            |s| s.params.attitude0[0],
+            |s, x| s.params.attitude0[0] = x,
+        )
+        .display("deg"),
+        V::parameter(
+            "pitch0",
+            214,
+            "rad",
+            "Initial pitch angle",
+            |s| s.params.attitude0[1],
+            |s, x| s.params.attitude0[1] = x,
+        )
+        .display("deg"),
+        V::parameter(
+            "yaw0",
+            215,
+            "rad",
+            "Initial yaw angle",
+            |s| s.params.attitude0[2],
+            |s, x| s.params.attitude0[2] = x,
+        )
+        .display("deg"),
+        V::parameter(
+            "integrator_max_step",
+            216,
+            "s",
+            "Largest internal RK4 step; communication steps are split into sub-steps no longer than this",
+            |s| s.params.max_step,
+            |s, x| s.params.max_step = x,
+        )
+        .range(1e-6, 0.1)
+        .display("ms"),
+        V::boolean_parameter(
             "ground_contact",
             0,
-            Parameter,
-            Variability::Fixed,
-            "1",
-            None,
-            "Flat ground at z = 0 that the vehicle can rest on and lift off from",
-            Access::Boolean {
-                get: |s| s.params.ground_contact,
-                set: Some(|s, b| s.params.ground_contact = b),
-            },
-        ));
-        v
+            "Flat ground at z = 0 that the vehicle rests on and lifts off from",
+            |s| s.params.ground_contact,
+            |s, b| s.params.ground_contact = b,
+        ),
+    ]
+}
+
+fn controller_parameters() -> Vec<V> {
+    vec![
+        V::integer_parameter(
+            "control_mode",
+            0,
+            "0 = motor speeds in (motor_speed_cmd), 1 = attitude + altitude set points (roll_ref, pitch_ref, \
+             yaw_ref, z_ref; paper 4.1), 2 = position set points (x_ref, y_ref, z_ref, yaw_ref; paper 4.2)",
+            |s| s.params.control_mode.as_i32(),
+            |s, m| s.params.control_mode = ControlMode::try_from(m).unwrap_or_default(),
+        )
+        .range(0.0, 2.0),
+        V::parameter("control_period", 217, "s", "Controller sample period", |s| s.params.control_period, |s, x| {
+            s.params.control_period = x
+        })
+        .range(1e-5, 1.0)
+        .display("ms"),
+        V::parameter("tilt_max", 218, "rad", "Largest tilt set point, hypot(roll_cmd, pitch_cmd)", |s| {
+            s.params.limits.tilt_max
+        }, |s, x| s.params.limits.tilt_max = x)
+        .range(0.0, 1.4)
+        .display("deg"),
+        V::parameter("vz_max", 219, "m/s", "Largest climb or sink rate set point of the altitude loop", |s| {
+            s.params.limits.vz_max
+        }, |s, x| s.params.limits.vz_max = x)
+        .at_least(0.0),
+        V::parameter("v_xy_max", 220, "m/s", "Largest horizontal speed set point of the position loop", |s| {
+            s.params.limits.velocity_xy_max
+        }, |s, x| s.params.limits.velocity_xy_max = x)
+        .at_least(0.0),
+        V::parameter("az_max", 221, "m/s2", "Largest vertical acceleration command of the vz loop", |s| {
+            s.params.limits.accel_z_max
+        }, |s, x| s.params.limits.accel_z_max = x)
+        .at_least(0.0),
+        gain!("Kp_roll", 300, "N.m/rad", "Roll PID proportional gain (torque per rad)", roll.kp),
+        gain!("Ki_roll", 301, "N.m/(rad.s)", "Roll PID integral gain", roll.ki),
+        gain!("Kd_roll", 302, "N.m.s/rad", "Roll PID derivative gain (on the measured rate)", roll.kd),
+        gain!("Kp_pitch", 303, "N.m/rad", "Pitch PID proportional gain (torque per rad)", pitch.kp),
+        gain!("Ki_pitch", 304, "N.m/(rad.s)", "Pitch PID integral gain", pitch.ki),
+        gain!("Kd_pitch", 305, "N.m.s/rad", "Pitch PID derivative gain (on the measured rate)", pitch.kd),
+        gain!("Kp_yaw", 306, "N.m/rad", "Yaw PID proportional gain (torque per rad)", yaw.kp),
+        gain!("Ki_yaw", 307, "N.m/(rad.s)", "Yaw PID integral gain", yaw.ki),
+        gain!("Kd_yaw", 308, "N.m.s/rad", "Yaw PID derivative gain (on the measured rate)", yaw.kd),
+        gain!("Kp_z", 309, "1/s", "Altitude PID, eq. (32): vz set point per m of error", z.kp),
+        gain!("Ki_z", 310, "1/s2", "Altitude PID integral gain, eq. (32)", z.ki),
+        gain!("Kd_z", 311, "1", "Altitude PID derivative gain on measured vz, eq. (32)", z.kd),
+        gain!("Kp_vz", 312, "1/s", "Vertical velocity PI, eq. (33): acceleration per m/s (not in the paper)", vz.kp),
+        gain!("Ki_vz", 313, "1/s2", "Vertical velocity PI integral gain, eq. (33) (not in the paper)", vz.ki),
+        gain!("Kp_x", 314, "1/s", "x position PID, eq. (34): vx set point per m (not in the paper)", x.kp),
+        gain!("Ki_x", 315, "1/s2", "x position PID integral gain, eq. (34) (not in the paper)", x.ki),
+        gain!("Kd_x", 316, "1", "x position PID derivative gain on measured vx, eq. (34) (not in the paper)", x.kd),
+        gain!("Kp_y", 317, "1/s", "y position PID, eq. (34): vy set point per m (not in the paper)", y.kp),
+        gain!("Ki_y", 318, "1/s2", "y position PID integral gain, eq. (34) (not in the paper)", y.ki),
+        gain!("Kd_y", 319, "1", "y position PID derivative gain on measured vy, eq. (34) (not in the paper)", y.kd),
+        gain!("Kp_vx", 320, "rad.s/m", "x velocity PD, eq. (35): tilt per m/s of error (Table 6)", vx.kp),
+        gain!("Kd_vx", 321, "rad.s2/m", "x velocity PD derivative gain, eq. (35) (Table 6)", vx.kd),
+        gain!("Kp_vy", 322, "rad.s/m", "y velocity PD, eq. (35): tilt per m/s of error (Table 6)", vy.kp),
+        gain!("Kd_vy", 323, "rad.s2/m", "y velocity PD derivative gain, eq. (35) (Table 6)", vy.kd),
+    ]
+}
+
+impl FmuModel for Simulator {
+    fn variables() -> Vec<V> {
+        [
+            outputs(),
+            inputs(),
+            airframe_parameters(),
+            initial_pose_and_solver(),
+            controller_parameters(),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
     }
 
     fn initialize(&mut self, start_time: f64) -> Result<Vec<String>, String> {

@@ -84,4 +84,39 @@ pub const UNITS: &[UnitDef] = &[
         base: [1, 2, 0, 0, 0, 0, 0, -2],
         display: &[("N.m/rpm2", RAD_S_SQ_PER_RPM_SQ)],
     },
+    UnitDef {
+        name: "1/s",
+        base: [0, 0, -1, 0, 0, 0, 0, 0],
+        display: &[],
+    },
+    UnitDef {
+        name: "1/s2",
+        base: [0, 0, -2, 0, 0, 0, 0, 0],
+        display: &[],
+    },
+    UnitDef {
+        name: "N.m/rad",
+        base: [1, 2, -2, 0, 0, 0, 0, -1],
+        display: &[],
+    },
+    UnitDef {
+        name: "N.m/(rad.s)",
+        base: [1, 2, -3, 0, 0, 0, 0, -1],
+        display: &[],
+    },
+    UnitDef {
+        name: "N.m.s/rad",
+        base: [1, 2, -1, 0, 0, 0, 0, -1],
+        display: &[],
+    },
+    UnitDef {
+        name: "rad.s/m",
+        base: [0, -1, 1, 0, 0, 0, 0, 1],
+        display: &[],
+    },
+    UnitDef {
+        name: "rad.s2/m",
+        base: [0, -1, 2, 0, 0, 0, 0, 1],
+        display: &[],
+    },
 ];

@@ -3,6 +3,7 @@
 import numpy as np
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+from libcosimpy.CosimManipulator import CosimManipulator
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
@@ -28,15 +29,21 @@ def simulate_cosim(fmu_path, model_description, start_values, outputs, stop_time
             execution.boolean_initial_value(index, v.valueReference, bool(value))
     observer = CosimObserver.create_last_value()
     execution.add_observer(observer)
+    manipulator = CosimManipulator.create_override()
+    execution.add_manipulator(manipulator)
     refs = [variables[n].valueReference for n in outputs]
     steps = round(stop_time / step_size)
     changes = sorted((t, n, x) for n, pts in (set_points or {}).items() for t, x in pts)
+    while changes and changes[0][0] <= 0.0:
+        _, name, value = changes.pop(0)
+        execution.real_initial_value(index, variables[name].valueReference, float(value))
     rows, times = [], []
     for k in range(steps):
         t = k * step_size
+        # A change due at t is applied before the step that starts at t, as fmpy does.
         while changes and changes[0][0] <= t + 1e-12:
             _, name, value = changes.pop(0)
-            execution.real_initial_value(index, variables[name].valueReference, float(value))
+            manipulator.slave_real_values(index, [variables[name].valueReference], [float(value)])
         assert execution.step(1)
         rows.append(observer.last_real_values(index, refs))
         times.append((k + 1) * step_size)

@@ -69,7 +69,7 @@ fn simulate(scenario: Option<&str>) -> Result<(), String> {
 }
 
 fn test() -> Result<(), String> {
-    run(cargo().args(["test", "--workspace", "--release"]))?;
+    run(cargo().args(["test", "--workspace"]))?;
     let fmu = fmu::build()?;
     let python = python::venv()?;
     run(Command::new(python)
@@ -77,8 +77,12 @@ fn test() -> Result<(), String> {
         .arg(&fmu))
 }
 
+/// Criterion's physics step, then in the same run the C baseline of
+/// `../shared/bench/` and the C harness timing fmi2DoStep through the library.
 fn bench() -> Result<(), String> {
     run(cargo().args(["bench", "--bench", "physics_step"]))?;
+    fmu::build()?;
+    let official = python::fmi2_headers()?;
     run(Command::new("gcc").args([
         "-O2",
         "-o",
@@ -86,5 +90,11 @@ fn bench() -> Result<(), String> {
         "../shared/bench/rigid_body_rk4.c",
         "-lm",
     ]))?;
-    run(&mut Command::new("target/rigid_body_rk4"))
+    run(&mut Command::new("target/rigid_body_rk4"))?;
+    run(Command::new("gcc")
+        .args(["-O2", "-o", "target/fmu_step", "benches/c/fmu_step.c", "-ldl"])
+        .arg(format!("-I{}", official.display())))?;
+    run(Command::new("target/fmu_step")
+        .arg("target/release/libhexacopter.so")
+        .arg(hexacopter::variables::guid::<hexacopter::simulator::Simulator>()))
 }

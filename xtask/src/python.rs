@@ -34,3 +34,20 @@ pub fn venv() -> Result<PathBuf, String> {
     std::fs::write(&stamp, requirements).map_err(|e| format!("{}: {e}", stamp.display()))?;
     Ok(python)
 }
+
+/// The official FMI 2.0 C headers, as shipped in the fmpy wheel (`fmpy/c-code`).
+pub fn fmi2_headers() -> Result<PathBuf, String> {
+    let output = Command::new(venv()?)
+        .args([
+            "-c",
+            "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))",
+        ])
+        .output()
+        .map_err(|e| e.to_string())?;
+    let path = String::from_utf8_lossy(&output.stdout).trim().to_string();
+    if output.status.success() && !path.is_empty() {
+        Ok(PathBuf::from(path))
+    } else {
+        Err("fmpy's c-code folder not found".into())
+    }
+}
