@@ -5,16 +5,21 @@
 use std::fmt;
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 use crate::control::DEFAULT_SAMPLE_PERIOD;
 use crate::control::{CascadedPid, ControlMode, ControlOutput, Gains, Limits, Measurement, Setpoints};
+mod model_exchange;
+
+pub use model_exchange::{EventUpdate, EVENT_INDICATOR_COUNT};
+
 use crate::model::{
     Airframe, EulerAngles, Hexacopter, ParamError, ParamWarning, RigidBodyState, RotorSpeedError,
     DEFAULT_MAX_STEP,
 };
 
 /// Parameters, fixed at initialization unless noted.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Parameters {
     /// The airframe (paper Table 3, g = 9.81 by default).
     pub airframe: Airframe,
@@ -82,7 +87,7 @@ impl From<ParamError> for SimError {
 const SAMPLE_TOLERANCE: f64 = 1e-9;
 
 /// The simulated system of one instance.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Simulator {
     /// Parameters; changes take effect at the next [`Simulator::initialize`]
     /// (gains: at the next controller sample).
@@ -97,6 +102,8 @@ pub struct Simulator {
     /// Index of the next controller sample, due at start_time + k * control_period.
     next_sample: u64,
     time: f64,
+    /// Model Exchange: whether the ground holds the vehicle (switched at events).
+    on_ground: bool,
 }
 
 impl Default for Simulator {
@@ -112,6 +119,7 @@ impl Default for Simulator {
             start_time: 0.0,
             next_sample: 0,
             time: 0.0,
+            on_ground: false,
         }
     }
 }
@@ -167,6 +175,7 @@ impl Simulator {
         self.start_time = start_time;
         self.next_sample = 0;
         self.time = start_time;
+        self.on_ground = self.params.ground_contact && self.plant.is_held_by_ground();
         Ok(warnings)
     }
 
@@ -177,23 +186,21 @@ impl Simulator {
     /// the trajectory does not depend on how the caller splits time into steps.
     pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
         let end = time + h;
-        if self.params.control_mode == ControlMode::MotorSpeeds {
+        if !self.is_controlled() {
             self.plant
                 .set_rotor_speeds(&self.inputs.motor_speeds)
                 .map_err(SimError::Input)?;
             self.plant.advance(h);
         } else {
-            let period = self.params.control_period;
-            let tolerance = SAMPLE_TOLERANCE * period;
+            let tolerance = SAMPLE_TOLERANCE * self.params.control_period;
             let mut t = time;
-            loop {
-                let sample_time = self.start_time + self.next_sample as f64 * period;
+            // Samples due in [time, end): one due exactly at `end` runs at the
+            // start of the next step, after the importer has set that step's inputs.
+            while t < end - tolerance {
+                let sample_time = self.next_sample_time();
                 if sample_time <= t + tolerance {
                     self.sample();
                     continue;
-                }
-                if t >= end - tolerance {
-                    break;
                 }
                 let target = if sample_time < end - tolerance {
                     sample_time
@@ -205,7 +212,18 @@ impl Simulator {
             }
         }
         self.time = end;
+        self.on_ground = self.params.ground_contact && self.plant.is_held_by_ground();
         Ok(())
+    }
+
+    /// Time of the next controller sample (s).
+    fn next_sample_time(&self) -> f64 {
+        self.start_time + self.next_sample as f64 * self.params.control_period
+    }
+
+    /// Whether the controller runs (modes 1 and 2).
+    fn is_controlled(&self) -> bool {
+        self.params.control_mode != ControlMode::MotorSpeeds
     }
 
     /// One controller sample at the current state.

@@ -32,6 +32,7 @@
 //! a zero yaw row), the factors are found in closed form along `A^+ u` alone.
 
 use nalgebra::{SMatrix, SVector, Vector2, Vector3};
+use serde::{Deserialize, Serialize};
 
 use crate::model::{Allocation, Wrench, ROTOR_COUNT};
 
@@ -56,7 +57,7 @@ pub struct Allocated {
 }
 
 /// Minimum-norm allocation with thrust > roll/pitch > yaw priority.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ControlAllocator {
     matrix: SMatrix<f64, 4, ROTOR_COUNT>,
     /// Moore-Penrose inverse of `matrix`, (rad/s)^2 per (N, N m, N m, N m).

@@ -24,6 +24,8 @@
 //!   level after 2 s, 15 m lower; with the plain floor the thrust stays at
 //!   T_max, no torque is left, and it falls the 100 m upside down.)
 
+use serde::{Deserialize, Serialize};
+
 use super::pid::{Pid, PidGains};
 
 /// Vertical velocity set point and acceleration command of one sample.
@@ -75,7 +77,7 @@ impl ThrustModel {
 }
 
 /// The z -> vz cascade.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AltitudeController {
     /// Outer loop on z, output vz_ref (m/s); eq. (32).
     pub z: Pid,

@@ -36,6 +36,7 @@
 //! (there, holding roll needs a body roll rate p = -r cos(roll) tan(pitch)).
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 use super::pid::{Pid, PidGains};
 use crate::model::euler::wrap_angle;
@@ -60,7 +61,7 @@ pub fn euler_rates(angles: &EulerAngles, body_rates: &Vector3<f64>) -> Vector3<f
 }
 
 /// The three attitude PIDs.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AttitudeController {
     /// Roll loop, output tau_roll (N m).
     pub roll: Pid,

@@ -4,6 +4,7 @@
 use std::fmt;
 
 use nalgebra::{Vector2, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::allocation::{Allocated, ControlAllocator};
 use super::altitude::{AltitudeController, ThrustModel};
@@ -13,7 +14,7 @@ use super::pid::PidGains;
 use crate::model::{Airframe, Allocation, EulerAngles, RigidBodyState, Wrench, HEXA_X, ROTOR_COUNT};
 
 /// What the controller takes as its set points (the FMU parameter `control_mode`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 pub enum ControlMode {
     /// The rotor speed commands are passed through (clamped to `[0, w_max]`); no loop runs.
     #[default]
@@ -62,7 +63,7 @@ impl TryFrom<i32> for ControlMode {
 
 /// Gains of every loop. Units: the loop's output unit per error unit for Kp,
 /// per (error unit s) for Ki, times s per error unit for Kd.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Gains {
     /// Roll PID: torque (N m) per rad; Ki N m/(rad s), Kd N m s/rad.
     pub roll: PidGains,
@@ -153,7 +154,7 @@ impl Default for Gains {
 }
 
 /// Bounds on the intermediate set points (none of them is in the paper).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Limits {
     /// Largest |vz_ref| (m/s) of the altitude loop. Default 3 m/s, a common
     /// climb-rate limit of multicopters of this size.
@@ -215,7 +216,7 @@ impl Measurement {
 }
 
 /// Set points of one sample; which ones are used depends on the [`ControlMode`].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Setpoints {
     /// Rotor speed commands (rad/s), mode [`ControlMode::MotorSpeeds`].
     pub motor_speeds: [f64; ROTOR_COUNT],
@@ -234,7 +235,7 @@ pub struct Setpoints {
 }
 
 /// Everything one sample of the controller decides.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ControlOutput {
     /// The wrench the loops ask for: thrust (N) and body torques (N m).
     pub wrench: Wrench,
@@ -251,7 +252,7 @@ pub struct ControlOutput {
 }
 
 /// The cascaded PID controller with its allocation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CascadedPid {
     mode: ControlMode,
     gains: Gains,

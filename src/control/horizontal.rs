@@ -31,6 +31,7 @@
 //!   `acos(cos roll cos pitch)` too (it never exceeds the hypotenuse).
 
 use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
 
 use super::pid::{Pid, PidGains};
 
@@ -69,7 +70,7 @@ pub struct HorizontalOutput {
 }
 
 /// The (x, y) -> (vx, vy) -> (roll, pitch) cascade.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct HorizontalController {
     /// Outer loop on x, output vx_ref (m/s); eq. (34).
     pub x: Pid,

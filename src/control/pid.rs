@@ -1,12 +1,14 @@
 //! One discrete PID loop: derivative on the measurement, conditional-integration
 //! anti-windup, output limits. The building block of every loop of paper section 4.
 
+use serde::{Deserialize, Serialize};
+
 /// Proportional, integral and derivative gains of one loop.
 ///
 /// Units are those of the loop: output unit per error unit (`kp`), per error
 /// unit and second (`ki`), per error unit per second (`kd`, i.e. output unit
 /// times seconds per error unit). A PI loop has `kd = 0`, a PD loop `ki = 0`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct PidGains {
     /// Proportional gain K_P.
     pub kp: f64,
@@ -56,7 +58,7 @@ impl PidGains {
 ///
 /// No allocation, no global state; `Copy` so that a whole cascade can be
 /// saved and restored (FMI get/set state) by value.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Pid {
     /// The gains; may be changed between samples.
     pub gains: PidGains,

@@ -6,9 +6,10 @@
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::instance::{CallResult, Failure, Instance, Interface};
+use super::fmu_state::FmuState;
+use super::instance::{CallResult, Failure, Instance};
 use super::logger::{Category, Logger};
-use super::states::{Call, State};
+use super::states::{Call, Interface, State};
 use super::types::fmi2Status::*;
 use super::types::*;
 use crate::simulator::Simulator;
@@ -165,7 +166,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         let interface = match fmuType {
             FMI2_CO_SIMULATION => Interface::CoSimulation,
-            FMI2_MODEL_EXCHANGE => return fail("Model Exchange is not supported by this FMU".into()),
+            FMI2_MODEL_EXCHANGE => Interface::ModelExchange,
             other => {
                 return fail(format!(
                     "fmuType = {other} is neither fmi2ModelExchange nor fmi2CoSimulation"
@@ -501,62 +502,151 @@ pub unsafe extern "C" fn fmi2SetString(
     })
 }
 
+// ---------------------------------------------------------------- FMU state
+
+/// What an fmi2FMUstate points to.
+type Saved = FmuState<Model>;
+
+/// The snapshot behind an fmi2FMUstate; NULL is an error.
+///
+/// # Safety
+/// A non-null `state` must come from fmi2GetFMUstate or fmi2DeSerializeFMUstate
+/// of this library and not have been freed (the standard's contract).
+unsafe fn saved<'a>(state: fmi2FMUstate) -> Result<&'a Saved, Failure> {
+    (state as *const Saved)
+        .as_ref()
+        .ok_or_else(|| error("FMUstate is NULL"))
+}
+
+/// The snapshot already in an out-argument, to be overwritten in place; None if NULL.
+///
+/// # Safety
+/// As for [`saved`].
+unsafe fn existing<'a>(state: fmi2FMUstate) -> Option<&'a mut Saved> {
+    (state as *mut Saved).as_mut()
+}
+
+/// fmi2GetFMUstate: saves everything that changes during a run. If
+/// `*FMUstate` is a snapshot already, it is overwritten in place (the same
+/// pointer comes back); if NULL, new memory is allocated.
+///
+/// # Safety
+/// `FMUstate` must be NULL or valid for reads and writes, and `*FMUstate`
+/// NULL or a snapshot of this library not yet freed.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+    with_instance(c, Call::GetFMUstate, |inst| {
+        let slot = out(FMUstate, "FMUstate")?;
+        match existing(*slot) {
+            Some(target) => inst.get_fmu_state_into(target),
+            None => *slot = Box::into_raw(inst.get_fmu_state()) as fmi2FMUstate,
+        }
+        Ok(fmi2OK)
+    })
+}
+
+/// fmi2SetFMUstate: restores a snapshot of this instance or of another
+/// instance of this FMU with the same interface kind.
+///
+/// # Safety
+/// `FMUstate` must be NULL or a snapshot of this library not yet freed.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    with_instance(c, Call::SetFMUstate, |inst| inst.set_fmu_state(saved(FMUstate)?))
+}
+
+/// fmi2FreeFMUstate: releases a snapshot and writes NULL back; a NULL
+/// `*FMUstate` is accepted and does nothing.
+///
+/// # Safety
+/// `FMUstate` must be NULL or valid for reads and writes, and `*FMUstate`
+/// NULL or a snapshot of this library not yet freed.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+    with_instance(c, Call::FreeFMUstate, |inst| {
+        let slot = out(FMUstate, "FMUstate")?;
+        if slot.is_null() {
+            return Ok(fmi2OK);
+        }
+        let snapshot = Box::from_raw(*slot as *mut Saved);
+        *slot = std::ptr::null_mut();
+        inst.free_fmu_state(snapshot)
+    })
+}
+
+/// fmi2SerializedFMUstateSize: the exact size of the serialized snapshot.
+///
+/// # Safety
+/// `FMUstate` must be NULL or a snapshot of this library not yet freed;
+/// `size` NULL or valid for writes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    with_instance(c, Call::SerializedFMUstateSize, |inst| {
+        let snapshot = saved(FMUstate)?;
+        let size = out(size, "size")?;
+        *size = inst.serialized_fmu_state_size(snapshot)?;
+        Ok(fmi2OK)
+    })
+}
+
+/// fmi2SerializeFMUstate: writes the snapshot in the format of
+/// [`super::fmu_state`]; `size` must be at least fmi2SerializedFMUstateSize.
+///
+/// # Safety
+/// `FMUstate` must be NULL or a snapshot of this library not yet freed;
+/// `serializedState` NULL or valid for `size` bytes of writes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    with_instance(c, Call::SerializeFMUstate, |inst| {
+        let snapshot = saved(FMUstate)?;
+        let bytes = slice_mut(serializedState as *mut u8, size, "serializedState")?;
+        inst.serialize_fmu_state(snapshot, bytes)
+    })
+}
+
+/// fmi2DeSerializeFMUstate: reads a serialized snapshot of this FMU (any
+/// instance), checking format, checksum, GUID and values; on success stores it
+/// like fmi2GetFMUstate does (in place if `*FMUstate` is a snapshot, else in
+/// new memory), on failure leaves `*FMUstate` as it was.
+///
+/// # Safety
+/// `serializedState` must be NULL or valid for `size` bytes of reads;
+/// `FMUstate` NULL or valid for reads and writes, and `*FMUstate` NULL or a
+/// snapshot of this library not yet freed.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    with_instance(c, Call::DeSerializeFMUstate, |inst| {
+        let bytes = slice(serializedState as *const u8, size, "serializedState")?;
+        let slot = out(FMUstate, "FMUstate")?;
+        let decoded = inst.deserialize_fmu_state(bytes)?;
+        match existing(*slot) {
+            Some(target) => *target = *decoded,
+            None => *slot = Box::into_raw(decoded) as fmi2FMUstate,
+        }
+        Ok(fmi2OK)
+    })
+}
+
 // ---------------------------------------------------------------- not offered
 
 fn not_offered(c: fmi2Component, call: Call, flag: &str) -> fmi2Status {
     with_instance(c, call, |_| {
         Err(error(format!("not supported ({flag}=\"false\")")))
     })
-}
-
-/// fmi2GetFMUstate: not offered (`canGetAndSetFMUstate="false"`); logs and returns fmi2Error.
-#[no_mangle]
-pub extern "C" fn fmi2GetFMUstate(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
-    not_offered(c, Call::GetFMUstate, "canGetAndSetFMUstate")
-}
-
-/// fmi2SetFMUstate: not offered (`canGetAndSetFMUstate="false"`); logs and returns fmi2Error.
-#[no_mangle]
-pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, _state: fmi2FMUstate) -> fmi2Status {
-    not_offered(c, Call::SetFMUstate, "canGetAndSetFMUstate")
-}
-
-/// fmi2FreeFMUstate: not offered (`canGetAndSetFMUstate="false"`); logs and returns fmi2Error.
-#[no_mangle]
-pub extern "C" fn fmi2FreeFMUstate(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
-    not_offered(c, Call::FreeFMUstate, "canGetAndSetFMUstate")
-}
-
-/// fmi2SerializedFMUstateSize: not offered (`canSerializeFMUstate="false"`); logs and returns fmi2Error.
-#[no_mangle]
-pub extern "C" fn fmi2SerializedFMUstateSize(
-    c: fmi2Component,
-    _state: fmi2FMUstate,
-    _size: *mut usize,
-) -> fmi2Status {
-    not_offered(c, Call::SerializedFMUstateSize, "canSerializeFMUstate")
-}
-
-/// fmi2SerializeFMUstate: not offered (`canSerializeFMUstate="false"`); logs and returns fmi2Error.
-#[no_mangle]
-pub extern "C" fn fmi2SerializeFMUstate(
-    c: fmi2Component,
-    _state: fmi2FMUstate,
-    _bytes: *mut fmi2Byte,
-    _size: usize,
-) -> fmi2Status {
-    not_offered(c, Call::SerializeFMUstate, "canSerializeFMUstate")
-}
-
-/// fmi2DeSerializeFMUstate: not offered (`canSerializeFMUstate="false"`); logs and returns fmi2Error.
-#[no_mangle]
-pub extern "C" fn fmi2DeSerializeFMUstate(
-    c: fmi2Component,
-    _bytes: *const fmi2Byte,
-    _size: usize,
-    _state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    not_offered(c, Call::DeSerializeFMUstate, "canSerializeFMUstate")
 }
 
 /// fmi2GetDirectionalDerivative: not offered (`providesDirectionalDerivative="false"`); logs and returns fmi2Error.
@@ -710,5 +800,134 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     with_instance(c, Call::GetStringStatus, |_| {
         out(value, "value")?;
         status_kind_not_provided(s, "String")
+    })
+}
+
+// ---------------------------------------------------------------- model exchange
+
+/// fmi2EnterEventMode.
+#[no_mangle]
+pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    with_instance(c, Call::EnterEventMode, |inst| inst.enter_event_mode())
+}
+
+/// fmi2NewDiscreteStates.
+///
+/// # Safety
+/// `fmi2eventInfo` must be NULL or valid for writes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    fmi2eventInfo: *mut fmi2EventInfo,
+) -> fmi2Status {
+    with_instance(c, Call::NewDiscreteStates, |inst| {
+        inst.new_discrete_states(out(fmi2eventInfo, "eventInfo")?)
+    })
+}
+
+/// fmi2EnterContinuousTimeMode.
+#[no_mangle]
+pub extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    with_instance(c, Call::EnterContinuousTimeMode, |inst| {
+        inst.enter_continuous_time_mode()
+    })
+}
+
+/// fmi2CompletedIntegratorStep.
+///
+/// # Safety
+/// The out-pointers must be NULL or valid for writes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    with_instance(c, Call::CompletedIntegratorStep, |inst| {
+        let enter = out(enterEventMode, "enterEventMode")?;
+        let terminate = out(terminateSimulation, "terminateSimulation")?;
+        inst.completed_integrator_step(enter, terminate)
+    })
+}
+
+/// fmi2SetTime.
+#[no_mangle]
+pub extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    with_instance(c, Call::SetTime, |inst| inst.set_time(time))
+}
+
+/// fmi2SetContinuousStates.
+///
+/// # Safety
+/// `x` must be NULL or point to `nx` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    with_instance(c, Call::SetContinuousStates, |inst| {
+        inst.set_continuous_states(slice(x, nx, "x")?)
+    })
+}
+
+/// fmi2GetDerivatives.
+///
+/// # Safety
+/// `derivatives` must be NULL or point to `nx` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDerivatives(
+    c: fmi2Component,
+    derivatives: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    with_instance(c, Call::GetDerivatives, |inst| {
+        inst.get_derivatives(slice_mut(derivatives, nx, "derivatives")?)
+    })
+}
+
+/// fmi2GetEventIndicators.
+///
+/// # Safety
+/// `eventIndicators` must be NULL or point to `ni` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    eventIndicators: *mut fmi2Real,
+    ni: usize,
+) -> fmi2Status {
+    with_instance(c, Call::GetEventIndicators, |inst| {
+        inst.get_event_indicators(slice_mut(eventIndicators, ni, "eventIndicators")?)
+    })
+}
+
+/// fmi2GetContinuousStates.
+///
+/// # Safety
+/// `x` must be NULL or point to `nx` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: fmi2Component,
+    x: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    with_instance(c, Call::GetContinuousStates, |inst| {
+        inst.get_continuous_states(slice_mut(x, nx, "x")?)
+    })
+}
+
+/// fmi2GetNominalsOfContinuousStates.
+///
+/// # Safety
+/// `x_nominal` must be NULL or point to `nx` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    with_instance(c, Call::GetNominalsOfContinuousStates, |inst| {
+        inst.get_nominals(slice_mut(x_nominal, nx, "x_nominal")?)
     })
 }

@@ -3,7 +3,7 @@
 //! strings by `ffi` before anything here runs.
 
 use super::logger::{Category, Logger};
-use super::states::{Call, State};
+use super::states::{Call, Interface, State};
 use super::types::fmi2Status::{self, *};
 use crate::variables::{Access, BaseType, Causality, FmuModel, Variability, Variable};
 
@@ -29,32 +29,23 @@ fn error(message: impl Into<String>) -> Failure {
 /// Relative tolerance for comparing the importer's time with the instance's.
 const TIME_TOLERANCE: f64 = 1e-9;
 
-/// The FMI interface kind this instance was created for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Interface {
-    /// Model Exchange.
-    ModelExchange,
-    /// Co-Simulation.
-    CoSimulation,
-}
-
 /// An FMU instance of model `M`.
 pub struct Instance<M: FmuModel> {
     /// The model.
     pub model: M,
-    variables: Vec<Variable<M>>,
+    pub(super) variables: Vec<Variable<M>>,
     /// Per base type, value reference -> index into `variables`.
-    lookup: [Vec<Option<u32>>; 3],
+    pub(super) lookup: [Vec<Option<u32>>; 3],
     /// Current state of the standard's state machine.
     pub state: State,
     /// The interface kind.
     pub interface: Interface,
     /// The logger.
     pub logger: Logger,
-    start_time: f64,
-    stop_time: Option<f64>,
+    pub(super) start_time: f64,
+    pub(super) stop_time: Option<f64>,
     /// A parameter changed since the model was last initialized.
-    parameters_changed: bool,
+    pub(super) parameters_changed: bool,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -85,6 +76,9 @@ impl<M: FmuModel> Instance<M> {
 
     /// Checks that `call` is legal in the current state.
     pub fn check_state(&self, call: Call) -> Result<(), Failure> {
+        if let Some(interface) = call.interface().filter(|&i| i != self.interface) {
+            return Err(error(format!("only for {interface:?} instances")));
+        }
         if call.is_legal_in(self.state) {
             Ok(())
         } else {
@@ -196,6 +190,7 @@ impl<M: FmuModel> Instance<M> {
     fn check_writable(&self, v: &Variable<M>) -> Result<(), Failure> {
         let why = match (v.causality, self.state) {
             (Causality::Output, _) => Some("an output".to_string()),
+            (Causality::Local, _) => Some("computed by the model".to_string()),
             (Causality::Input, _) => None,
             (Causality::Parameter, State::Instantiated | State::InitializationMode) => None,
             (Causality::Parameter, _) if v.variability == Variability::Tunable => None,

@@ -3,7 +3,9 @@
 //! hexacopter [`crate::simulator::Simulator`] in `ffi`.
 
 pub mod ffi;
+pub mod fmu_state;
 pub mod instance;
 pub mod logger;
+pub mod model_exchange;
 pub mod states;
 pub mod types;

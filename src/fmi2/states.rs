@@ -1,8 +1,19 @@
 //! The standard's state machine (FMI 2.0, sections 3.2.3 and 4.2.4) as data:
 //! which call is legal in which state, in one place.
 
+use serde::{Deserialize, Serialize};
+
+/// The FMI interface kind an instance was created for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Interface {
+    /// Model Exchange.
+    ModelExchange,
+    /// Co-Simulation.
+    CoSimulation,
+}
+
 /// States of an instance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum State {
     /// After fmi2Instantiate or fmi2Reset.
     Instantiated,
@@ -257,6 +268,32 @@ impl Call {
                 Terminated,
                 Error,
             ]),
+        }
+    }
+
+    /// The interface a call belongs to; None for the common functions.
+    pub fn interface(self) -> Option<Interface> {
+        match self {
+            Self::SetRealInputDerivatives
+            | Self::GetRealOutputDerivatives
+            | Self::DoStep
+            | Self::CancelStep
+            | Self::GetStatus
+            | Self::GetRealStatus
+            | Self::GetIntegerStatus
+            | Self::GetBooleanStatus
+            | Self::GetStringStatus => Some(Interface::CoSimulation),
+            Self::EnterEventMode
+            | Self::NewDiscreteStates
+            | Self::EnterContinuousTimeMode
+            | Self::CompletedIntegratorStep
+            | Self::SetTime
+            | Self::SetContinuousStates
+            | Self::GetDerivatives
+            | Self::GetEventIndicators
+            | Self::GetContinuousStates
+            | Self::GetNominalsOfContinuousStates => Some(Interface::ModelExchange),
+            _ => None,
         }
     }
 

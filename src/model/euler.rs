@@ -1,44 +1,74 @@
 //! ZYX (aerospace) Euler angles from the attitude quaternion, outputs only.
+//!
+//! [`EulerAngles::from_quaternion`] is generic over the scalar so that the
+//! Jacobians of [`super::jacobian`] can differentiate it with dual numbers; its
+//! `f64` instantiation returns the same bits as the plain `f64` formulas.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use nalgebra::Quaternion;
+use nalgebra::{convert, convert_unchecked, ComplexField, Quaternion, RealField};
+use serde::{Deserialize, Serialize};
 
-/// Roll, pitch, yaw (rad) with R = Rz(yaw) Ry(pitch) Rx(roll) = Q(q) (eq. 3).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct EulerAngles {
+/// Roll, pitch, yaw (rad) with R = Rz(yaw) Ry(pitch) Rx(roll) = Q(q) (eq. 3),
+/// in scalar `T` (`f64` unless differentiating).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EulerAngles<T = f64> {
     /// Rotation about body x (rad), in (-pi, pi].
-    pub roll: f64,
+    pub roll: T,
     /// Rotation about the intermediate y axis (rad), in [-pi/2, pi/2].
-    pub pitch: f64,
+    pub pitch: T,
     /// Rotation about earth z (rad), in (-pi, pi].
-    pub yaw: f64,
+    pub yaw: T,
+}
+
+// Written by hand for f64 only, not derived for every T: with a single impl,
+// `EulerAngles::default()` still infers the scalar at call sites that give no
+// other hint (a derived generic impl would make them ambiguous).
+impl Default for EulerAngles {
+    fn default() -> Self {
+        Self {
+            roll: 0.0,
+            pitch: 0.0,
+            yaw: 0.0,
+        }
+    }
 }
 
 /// Closer than this to |sin(pitch)| = 1, roll and yaw are not separable and
 /// the angle is attributed to yaw alone (roll = 0).
 const GIMBAL_LOCK: f64 = 1.0 - 1e-12;
 
-impl EulerAngles {
+impl<T: RealField + Copy> EulerAngles<T> {
     /// Angles of a unit quaternion (scalar first). At pitch = +-90 deg, where
     /// only yaw - roll (or yaw + roll) is defined, roll is 0 and yaw takes it all.
-    pub fn from_quaternion(q: &Quaternion<f64>) -> Self {
+    ///
+    /// With dual numbers the tangents are those of these formulas, for the
+    /// quaternion as given (an unnormalized q is not rescaled first). Inside
+    /// the gimbal-lock band they are the tangents of the band's own formulas
+    /// (roll and pitch constant), since the angles are not differentiable there.
+    pub fn from_quaternion(q: &Quaternion<T>) -> Self {
         let (q0, q1, q2, q3) = (q.w, q.i, q.j, q.k);
-        let sin_pitch = 2.0 * (q0 * q2 - q1 * q3);
-        if sin_pitch.abs() >= GIMBAL_LOCK {
+        let one = T::one();
+        let two: T = convert(2.0);
+        let sin_pitch = two * (q0 * q2 - q1 * q3);
+        if ComplexField::abs(sin_pitch) >= convert(GIMBAL_LOCK) {
+            // Not T::frac_pi_2(): num-dual 0.11 returns pi/4 from it.
+            let pitch: T = convert(FRAC_PI_2);
             return Self {
-                roll: 0.0,
-                pitch: FRAC_PI_2.copysign(sin_pitch),
-                yaw: wrap_angle(2.0 * q3.atan2(q0)),
+                roll: T::zero(),
+                pitch: pitch.copysign(sin_pitch),
+                yaw: wrap_angle_generic(two * atan2(q3, q0)),
             };
         }
         Self {
-            roll: (2.0 * (q0 * q1 + q2 * q3)).atan2(1.0 - 2.0 * (q1 * q1 + q2 * q2)),
+            roll: atan2(two * (q0 * q1 + q2 * q3), one - two * (q1 * q1 + q2 * q2)),
             pitch: sin_pitch.asin(),
-            yaw: (2.0 * (q0 * q3 + q1 * q2)).atan2(1.0 - 2.0 * (q2 * q2 + q3 * q3)),
+            yaw: atan2(two * (q0 * q3 + q1 * q2), one - two * (q2 * q2 + q3 * q3)),
         }
     }
+}
 
+impl EulerAngles {
     /// The unit quaternion of these angles, qz(yaw) qy(pitch) qx(roll).
     pub fn to_quaternion(&self) -> Quaternion<f64> {
         let (sr, cr) = (0.5 * self.roll).sin_cos();
@@ -61,4 +91,41 @@ pub fn wrap_angle(a: f64) -> f64 {
     } else {
         w
     }
+}
+
+/// The real part of `v` as f64: RealField has no such operation, but the
+/// unchecked conversion to f64 is one for dual numbers (it drops the dual
+/// part) and the identity for f64.
+fn real_part<T: RealField>(v: T) -> f64 {
+    convert_unchecked(v)
+}
+
+/// The value of `value` with the tangent (dual part) of `tangent`.
+///
+/// For f64 this is `value - (t - t)` = `value - 0.0`, which is `value` bit for
+/// bit (also for -0.0) whenever `tangent` is finite.
+fn with_tangent_of<T: RealField + Copy>(value: T, tangent: T) -> T {
+    let constant = |v: T| -> T { convert(real_part(v)) };
+    constant(value) - (constant(tangent) - tangent)
+}
+
+/// `y.atan2(x)`, with a tangent that stays finite where x is 0.
+///
+/// num-dual differentiates atan2 as atan(y / x), which is NaN at x = 0
+/// (roll or yaw exactly +-90 deg, e.g. q = (1/2, 1/2, 1/2, 1/2)) and
+/// ill-conditioned near it. Where |y| > |x| the same angle is
+/// +-pi/2 - atan(x / y), whose tangent is well-conditioned; the value is still
+/// `y.atan2(x)`, so f64 results are unchanged.
+fn atan2<T: RealField + Copy>(y: T, x: T) -> T {
+    let angle = y.atan2(x);
+    if ComplexField::abs(x) >= ComplexField::abs(y) {
+        return angle;
+    }
+    with_tangent_of(angle, -(x / y).atan())
+}
+
+/// [`wrap_angle`] for any scalar: wrapping only adds a multiple of 2 pi, so the
+/// tangent passes through unchanged (dual numbers have no `%` to do it directly).
+fn wrap_angle_generic<T: RealField + Copy>(a: T) -> T {
+    with_tangent_of(convert(wrap_angle(real_part(a))), a)
 }

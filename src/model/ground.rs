@@ -12,10 +12,12 @@
 //! - A free step that ends below z = 0 is a touchdown: z is set to 0 and the
 //!   velocity and body rates to zero (all impact energy is absorbed).
 
+use serde::{Deserialize, Serialize};
+
 use super::rigid_body::{body_z_in_earth, BodyLoads, MassProperties, RigidBodyState};
 
 /// The ground model; `enabled = false` lets the vehicle fall through z = 0.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Ground {
     /// Whether the ground exists.
     pub enabled: bool,

@@ -3,6 +3,7 @@
 use std::fmt;
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 use super::euler::EulerAngles;
 use super::ground::Ground;
@@ -38,7 +39,7 @@ impl fmt::Display for RotorSpeedError {
 impl std::error::Error for RotorSpeedError {}
 
 /// The hexacopter plant of the paper, with no controller: rotor speeds in, motion out.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Hexacopter {
     airframe: Airframe,
     body: MassProperties,
@@ -134,6 +135,30 @@ impl Hexacopter {
     /// ignoring the ground.
     pub fn state_derivative(&self) -> RigidBodyState {
         derivative(&self.body, &self.loads, &self.state)
+    }
+
+    /// Whether the ground carries the vehicle in its current state (see [`Ground`]).
+    pub fn is_held_by_ground(&self) -> bool {
+        self.ground.holds(&self.body, &self.loads, &self.state)
+    }
+
+    /// Weight minus the upward component of the thrust (N): the ground can hold
+    /// the vehicle while this is >= 0. A continuous function of state and
+    /// rotor speeds, for an external integrator's event detection.
+    pub fn ground_load(&self) -> f64 {
+        let lift = super::rigid_body::body_z_in_earth(&self.state.attitude).z * self.loads.wrench.thrust;
+        self.body.mass * self.body.g - lift
+    }
+
+    /// Puts the vehicle at rest on the ground (a touchdown).
+    pub fn rest_on_ground(&mut self) {
+        self.ground.rest(&mut self.state);
+    }
+
+    /// Replaces the state exactly as given, for an external integrator that
+    /// owns it (Model Exchange); see [`Self::set_state`] for the normalizing one.
+    pub fn set_state_unnormalized(&mut self, state: RigidBodyState) {
+        self.state = state;
     }
 
     /// The airframe parameters.

@@ -2,11 +2,13 @@
 
 use std::fmt;
 
+use serde::{Deserialize, Serialize};
+
 /// rad/s per rpm: the paper's coefficients are per rpm^2, ours per (rad/s)^2.
 const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
 
 /// Physical parameters of the airframe, SI units throughout.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Airframe {
     /// Total mass m (kg).
     pub mass: f64,

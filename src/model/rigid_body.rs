@@ -1,28 +1,38 @@
 //! The 13-state quaternion Newton-Euler rigid body (paper section 3, with the
 //! corrections of conventions.md).
+//!
+//! The right-hand side is generic over the scalar `T` so that the same code,
+//! instantiated with dual numbers, gives the exact Jacobians of
+//! [`super::jacobian`]; the plant uses the `f64` instantiation, which is the
+//! default type parameter everywhere, so `RigidBodyState` means
+//! `RigidBodyState<f64>`.
 
-use nalgebra::{Matrix3, Quaternion, Vector3};
+use nalgebra::{convert, Matrix3, Quaternion, RealField, Scalar, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::integrator::OdeState;
 use super::rotors::Wrench;
 
-/// Position, velocity, attitude and body rates of the vehicle.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigidBodyState {
+/// Position, velocity, attitude and body rates of the vehicle, in scalar `T`
+/// (`f64` for simulation, a dual number for derivatives).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RigidBodyState<T: Scalar = f64> {
     /// Position xi in the earth frame, z up (m).
-    pub position: Vector3<f64>,
+    pub position: Vector3<T>,
     /// Velocity d(xi)/dt in the earth frame (m/s).
-    pub velocity: Vector3<f64>,
+    pub velocity: Vector3<T>,
     /// Unit quaternion body -> earth; nalgebra stores it as (i, j, k, w),
     /// the paper writes (q0, q1, q2, q3) = (w, i, j, k).
-    pub attitude: Quaternion<f64>,
+    pub attitude: Quaternion<T>,
     /// Body rates nu = (p, q, r) (rad/s).
-    pub rates: Vector3<f64>,
+    pub rates: Vector3<T>,
 }
 
 /// Number of scalar states.
 pub const STATE_COUNT: usize = 13;
 
+// Kept on the f64 state only: a generic `at_rest(Vector3::zeros())` would leave
+// the scalar to inference at every call site.
 impl RigidBodyState {
     /// At rest at `position`, level, nose along earth +x.
     pub fn at_rest(position: Vector3<f64>) -> Self {
@@ -31,22 +41,6 @@ impl RigidBodyState {
             velocity: Vector3::zeros(),
             attitude: Quaternion::identity(),
             rates: Vector3::zeros(),
-        }
-    }
-
-    /// The states in the order x, y, z, vx, vy, vz, q0, q1, q2, q3, p, q, r.
-    pub fn to_array(&self) -> [f64; STATE_COUNT] {
-        let (p, v, q, w) = (self.position, self.velocity, self.attitude, self.rates);
-        [p.x, p.y, p.z, v.x, v.y, v.z, q.w, q.i, q.j, q.k, w.x, w.y, w.z]
-    }
-
-    /// Inverse of [`Self::to_array`].
-    pub fn from_array(a: &[f64; STATE_COUNT]) -> Self {
-        Self {
-            position: Vector3::new(a[0], a[1], a[2]),
-            velocity: Vector3::new(a[3], a[4], a[5]),
-            attitude: Quaternion::new(a[6], a[7], a[8], a[9]),
-            rates: Vector3::new(a[10], a[11], a[12]),
         }
     }
 
@@ -61,6 +55,25 @@ impl RigidBodyState {
     }
 }
 
+impl<T: RealField + Copy> RigidBodyState<T> {
+    /// The states in the order x, y, z, vx, vy, vz, q0, q1, q2, q3, p, q, r
+    /// (the row and column order of the Jacobians).
+    pub fn to_array(&self) -> [T; STATE_COUNT] {
+        let (p, v, q, w) = (self.position, self.velocity, self.attitude, self.rates);
+        [p.x, p.y, p.z, v.x, v.y, v.z, q.w, q.i, q.j, q.k, w.x, w.y, w.z]
+    }
+
+    /// Inverse of [`Self::to_array`].
+    pub fn from_array(a: &[T; STATE_COUNT]) -> Self {
+        Self {
+            position: Vector3::new(a[0], a[1], a[2]),
+            velocity: Vector3::new(a[3], a[4], a[5]),
+            attitude: Quaternion::new(a[6], a[7], a[8], a[9]),
+            rates: Vector3::new(a[10], a[11], a[12]),
+        }
+    }
+}
+
 impl OdeState for RigidBodyState {
     fn add_scaled(&self, k: &Self, h: f64) -> Self {
         Self {
@@ -72,36 +85,42 @@ impl OdeState for RigidBodyState {
     }
 }
 
-/// Q(q) of eq. (11): maps body vectors to the earth frame.
-pub fn rotation_matrix(q: &Quaternion<f64>) -> Matrix3<f64> {
+/// Q(q) of eq. (11): maps body vectors to the earth frame. Written out for
+/// any quaternion, so an unnormalized q gives the formula's value, not a rotation.
+pub fn rotation_matrix<T: RealField + Copy>(q: &Quaternion<T>) -> Matrix3<T> {
     let (q0, q1, q2, q3) = (q.w, q.i, q.j, q.k);
+    // For f64 `convert` is the identity, so this is the literal 2.0 and the
+    // products round exactly as before the scalar became generic.
+    let two: T = convert(2.0);
     Matrix3::new(
         q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3,
-        2.0 * (q1 * q2 - q0 * q3),
-        2.0 * (q0 * q2 + q1 * q3),
-        2.0 * (q1 * q2 + q0 * q3),
+        two * (q1 * q2 - q0 * q3),
+        two * (q0 * q2 + q1 * q3),
+        two * (q1 * q2 + q0 * q3),
         q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3,
-        2.0 * (q2 * q3 - q0 * q1),
-        2.0 * (q1 * q3 - q0 * q2),
-        2.0 * (q0 * q1 + q2 * q3),
+        two * (q2 * q3 - q0 * q1),
+        two * (q1 * q3 - q0 * q2),
+        two * (q0 * q1 + q2 * q3),
         q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3,
     )
 }
 
 /// Body +z axis in the earth frame: the third column of Q(q), the thrust
 /// direction of eq. (26) (and of eq. (31) with its x-row typo corrected).
-pub fn body_z_in_earth(q: &Quaternion<f64>) -> Vector3<f64> {
+pub fn body_z_in_earth<T: RealField + Copy>(q: &Quaternion<T>) -> Vector3<T> {
     let (q0, q1, q2, q3) = (q.w, q.i, q.j, q.k);
+    let two: T = convert(2.0);
     Vector3::new(
-        2.0 * (q0 * q2 + q1 * q3),
-        2.0 * (q2 * q3 - q0 * q1),
+        two * (q0 * q2 + q1 * q3),
+        two * (q2 * q3 - q0 * q1),
         q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3,
     )
 }
 
 /// Everything the right-hand side needs besides the state, held constant over
-/// one integration step (the rotor speeds are a zero-order hold).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// one integration step (the rotor speeds are a zero-order hold). This is the
+/// `f64` form the plant stores; [`GenericLoads`] is the same in any scalar.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BodyLoads {
     /// Thrust and rotor torques from the allocation.
     pub wrench: Wrench,
@@ -109,30 +128,105 @@ pub struct BodyLoads {
     pub rotor_momentum: f64,
 }
 
-/// Mass properties and gravity of the rigid body.
+/// [`BodyLoads`] in scalar `T`, for evaluating the right-hand side on dual
+/// numbers. A separate type because [`Wrench`] (of `rotors`) is `f64` only.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MassProperties {
-    /// Mass m (kg).
-    pub mass: f64,
-    /// Principal moments (Jxx, Jyy, Jzz) (kg m^2).
-    pub inertia: Vector3<f64>,
-    /// Gravitational acceleration (m/s^2) along earth -z.
-    pub g: f64,
+pub struct GenericLoads<T: Scalar> {
+    /// Total thrust T of eq. (17) (N).
+    pub thrust: T,
+    /// (tau_roll, tau_pitch, tau_yaw) of eqs. (18), (19), (21) (N m).
+    pub torque: Vector3<T>,
+    /// Rotor angular momentum h along body +z (kg m^2/s).
+    pub rotor_momentum: T,
 }
 
-/// Time derivative of the state.
-pub fn derivative(body: &MassProperties, loads: &BodyLoads, s: &RigidBodyState) -> RigidBodyState {
+/// The loads as [`derivative`] reads them, in scalar `T`: implemented by the
+/// plant's [`BodyLoads`] (`f64`) and by [`GenericLoads<T>`] (any scalar).
+pub trait RotorLoads<T> {
+    /// Total thrust along body +z (N).
+    fn thrust(&self) -> T;
+    /// Body torques (N m).
+    fn torque(&self) -> Vector3<T>;
+    /// Rotor angular momentum along body +z (kg m^2/s).
+    fn rotor_momentum(&self) -> T;
+}
+
+impl RotorLoads<f64> for BodyLoads {
+    #[inline]
+    fn thrust(&self) -> f64 {
+        self.wrench.thrust
+    }
+    #[inline]
+    fn torque(&self) -> Vector3<f64> {
+        self.wrench.torque
+    }
+    #[inline]
+    fn rotor_momentum(&self) -> f64 {
+        self.rotor_momentum
+    }
+}
+
+impl<T: Scalar + Copy> RotorLoads<T> for GenericLoads<T> {
+    #[inline]
+    fn thrust(&self) -> T {
+        self.thrust
+    }
+    #[inline]
+    fn torque(&self) -> Vector3<T> {
+        self.torque
+    }
+    #[inline]
+    fn rotor_momentum(&self) -> T {
+        self.rotor_momentum
+    }
+}
+
+/// Mass properties and gravity of the rigid body, in scalar `T`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MassProperties<T: Scalar = f64> {
+    /// Mass m (kg).
+    pub mass: T,
+    /// Principal moments (Jxx, Jyy, Jzz) (kg m^2).
+    pub inertia: Vector3<T>,
+    /// Gravitational acceleration (m/s^2) along earth -z.
+    pub g: T,
+}
+
+impl MassProperties {
+    /// The same numbers as constants in scalar `T` (zero tangent: the
+    /// Jacobians are with respect to state and rotor speeds, not parameters).
+    pub fn cast<T: RealField + Copy>(&self) -> MassProperties<T> {
+        MassProperties {
+            mass: convert(self.mass),
+            inertia: self.inertia.map(convert),
+            g: convert(self.g),
+        }
+    }
+}
+
+/// Time derivative of the state: the free-flight equations (no ground contact).
+///
+/// Generic over the scalar; the `f64` instantiation is the plant's hot path and
+/// does the same operations in the same order as the original `f64` code (the
+/// constants `T::zero()` and `convert(0.5)` are the literals for `f64`), so it
+/// is bit-identical to it. The quaternion is used as given, not renormalized.
+pub fn derivative<T: RealField + Copy>(
+    body: &MassProperties<T>,
+    loads: &impl RotorLoads<T>,
+    s: &RigidBodyState<T>,
+) -> RigidBodyState<T> {
     let nu = s.rates;
+    let zero = T::zero();
     // (24) with R (not R^T), written in quaternion form as in (26).
     let acceleration =
-        body_z_in_earth(&s.attitude) * (loads.wrench.thrust / body.mass) - Vector3::new(0.0, 0.0, body.g);
+        body_z_in_earth(&s.attitude) * (loads.thrust() / body.mass) - Vector3::new(zero, zero, body.g);
     // (12)-(14): dq/dt = 1/2 q (x) (0, nu).
-    let attitude_rate = s.attitude * Quaternion::from_imag(nu) * 0.5;
+    let attitude_rate = s.attitude * Quaternion::from_imag(nu) * convert::<f64, T>(0.5);
     // (27)-(29) with the derived gyroscopic sign: J dnu/dt = tau - nu x (J nu) - nu x h e3.
+    let h = loads.rotor_momentum();
     let j_nu = body.inertia.component_mul(&nu);
-    let gyroscopic = Vector3::new(nu.y * loads.rotor_momentum, -nu.x * loads.rotor_momentum, 0.0);
-    let angular_acceleration =
-        (loads.wrench.torque - nu.cross(&j_nu) - gyroscopic).component_div(&body.inertia);
+    let gyroscopic = Vector3::new(nu.y * h, -nu.x * h, zero);
+    let angular_acceleration = (loads.torque() - nu.cross(&j_nu) - gyroscopic).component_div(&body.inertia);
     RigidBodyState {
         position: s.velocity,
         velocity: acceleration,

@@ -2,6 +2,7 @@
 //! thrust and body torques (paper eqs. 16-21).
 
 use nalgebra::{SMatrix, SVector, Vector3};
+use serde::{Deserialize, Serialize};
 
 /// Number of rotors of a hexacopter.
 pub const ROTOR_COUNT: usize = 6;
@@ -47,7 +48,7 @@ pub const HEXA_X: [Rotor; ROTOR_COUNT] = [
 ];
 
 /// Thrust along body +z (N) and torques about the body axes (N m).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Wrench {
     /// Total thrust T of eq. (17) (N).
     pub thrust: f64,
@@ -57,7 +58,7 @@ pub struct Wrench {
 
 /// The linear map from squared rotor speeds to the wrench: rows T, tau_roll,
 /// tau_pitch, tau_yaw; column i belongs to motor i + 1.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Allocation {
     /// The 4x6 matrix: (N, N m, N m, N m) per (rad/s)^2.
     pub matrix: SMatrix<f64, 4, ROTOR_COUNT>,

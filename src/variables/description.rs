@@ -3,13 +3,14 @@
 use model_description as md;
 
 use super::{guid, Access, Category, Causality, FmuModel, Variability, Variable, MODEL_IDENTIFIER, UNITS};
-use crate::simulator::Simulator;
+use crate::simulator::{Simulator, EVENT_INDICATOR_COUNT};
 
 fn causality(c: Causality) -> md::Causality {
     match c {
         Causality::Parameter => md::Causality::Parameter,
         Causality::Input => md::Causality::Input,
         Causality::Output => md::Causality::Output,
+        Causality::Local => md::Causality::Local,
     }
 }
 
@@ -24,7 +25,11 @@ fn variability(v: Variability) -> md::Variability {
 
 /// One ScalarVariable: start values of parameters and inputs are read from a
 /// default model, so they are the values the binary starts with.
-fn scalar_variable<M: FmuModel>(v: &Variable<M>, defaults: &M) -> md::ScalarVariable {
+fn scalar_variable<M: FmuModel>(
+    v: &Variable<M>,
+    defaults: &M,
+    index_of: &dyn Fn(&str) -> u32,
+) -> md::ScalarVariable {
     let settable = v.is_settable();
     let kind: md::VariableType = match &v.access {
         Access::Real { get, .. } => md::RealVariable {
@@ -33,6 +38,7 @@ fn scalar_variable<M: FmuModel>(v: &Variable<M>, defaults: &M) -> md::ScalarVari
             min: v.min,
             max: v.max,
             start: settable.then(|| get(defaults)),
+            derivative: v.derivative_of.map(index_of),
             ..Default::default()
         }
         .into(),
@@ -51,7 +57,7 @@ fn scalar_variable<M: FmuModel>(v: &Variable<M>, defaults: &M) -> md::ScalarVari
     };
     let initial = match v.causality {
         Causality::Parameter => Some(md::Initial::Exact),
-        Causality::Output => Some(md::Initial::Calculated),
+        Causality::Output | Causality::Local => Some(md::Initial::Calculated),
         Causality::Input => None,
     };
     md::ScalarVariable {
@@ -93,14 +99,25 @@ fn unit_definitions() -> md::UnitDefinitions {
 pub fn model_description() -> md::FmiModelDescription {
     let defaults = Simulator::default();
     let table = Simulator::variables();
-    let variables: Vec<_> = table.iter().map(|v| scalar_variable(v, &defaults)).collect();
-    // ModelStructure indices are 1-based positions in ModelVariables.
-    let outputs: Vec<_> = table
+    // ModelStructure and `derivative` indices are 1-based positions in ModelVariables.
+    let index_of = |name: &str| {
+        let i = table.iter().position(|v| v.name == name);
+        i.expect("a derivative names a variable of the table") as u32 + 1
+    };
+    let variables: Vec<_> = table
         .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| md::Unknown::new(i as u32 + 1))
+        .map(|v| scalar_variable(v, &defaults, &index_of))
         .collect();
+    let indices_where = |keep: &dyn Fn(&Variable<Simulator>) -> bool| -> Vec<md::Unknown> {
+        let all = table.iter().enumerate();
+        all.filter(|(_, v)| keep(v))
+            .map(|(i, _)| md::Unknown::new(i as u32 + 1))
+            .collect()
+    };
+    let outputs = indices_where(&|v| v.causality == Causality::Output);
+    let derivatives = indices_where(&|v| v.derivative_of.is_some());
+    // Outputs and the calculated state derivatives, in index order.
+    let initial_unknowns = indices_where(&|v| v.causality == Causality::Output || v.derivative_of.is_some());
     md::FmiModelDescription {
         description: Some(
             "Hexacopter flight dynamics after Le & Nam (2015): quaternion Newton-Euler rigid body, \
@@ -112,6 +129,17 @@ pub fn model_description() -> md::FmiModelDescription {
         license: Some(env!("CARGO_PKG_LICENSE").into()),
         generation_tool: Some(format!("hexacopter xtask {}", env!("CARGO_PKG_VERSION"))),
         variable_naming_convention: Some(md::VariableNamingConvention::Structured),
+        number_of_event_indicators: Some(EVENT_INDICATOR_COUNT as u32),
+        model_exchange: Some(md::ModelExchange {
+            needs_execution_tool: Some(false),
+            completed_integrator_step_not_needed: Some(true),
+            can_be_instantiated_only_once_per_process: Some(false),
+            can_not_use_memory_management_functions: Some(true),
+            can_get_and_set_fmu_state: Some(true),
+            can_serialize_fmu_state: Some(true),
+            provides_directional_derivative: Some(false),
+            ..md::ModelExchange::new(MODEL_IDENTIFIER)
+        }),
         co_simulation: Some(md::CoSimulation {
             needs_execution_tool: Some(false),
             can_handle_variable_communication_step_size: Some(true),
@@ -120,8 +148,8 @@ pub fn model_description() -> md::FmiModelDescription {
             can_run_asynchronuously: Some(false),
             can_be_instantiated_only_once_per_process: Some(false),
             can_not_use_memory_management_functions: Some(true),
-            can_get_and_set_fmu_state: Some(false),
-            can_serialize_fmu_state: Some(false),
+            can_get_and_set_fmu_state: Some(true),
+            can_serialize_fmu_state: Some(true),
             provides_directional_derivative: Some(false),
             ..md::CoSimulation::new(MODEL_IDENTIFIER)
         }),
@@ -140,9 +168,9 @@ pub fn model_description() -> md::FmiModelDescription {
         }),
         model_variables: md::ModelVariables { variables },
         model_structure: md::ModelStructure {
-            initial_unknowns: outputs.clone(),
             outputs,
-            derivatives: Vec::new(),
+            derivatives,
+            initial_unknowns,
         },
         ..md::FmiModelDescription::new("Hexacopter", guid::<Simulator>())
     }

@@ -25,6 +25,8 @@ pub enum Causality {
     Input,
     /// Computed by the model.
     Output,
+    /// Computed by the model, not meant for connections (state derivatives).
+    Local,
 }
 
 /// FMI variability of a variable.
@@ -96,6 +98,8 @@ pub struct Variable<M> {
     pub min: Option<f64>,
     /// Largest admissible value, checked on every set.
     pub max: Option<f64>,
+    /// For a state derivative: the name of the state it is the derivative of.
+    pub derivative_of: Option<&'static str>,
     /// How to read and write it.
     pub access: Access<M>,
 }
@@ -131,6 +135,34 @@ pub trait FmuModel: Clone + Default + 'static {
 
     /// The model's time (s).
     fn time(&self) -> f64;
+
+    /// Number of continuous states (Model Exchange).
+    const STATE_COUNT: usize;
+
+    /// Number of event indicators (Model Exchange).
+    const EVENT_INDICATOR_COUNT: usize;
+
+    /// Model Exchange: sets the time (s).
+    fn set_time(&mut self, time: f64);
+
+    /// Model Exchange: writes the continuous states into `x` (STATE_COUNT long).
+    fn continuous_states(&self, x: &mut [f64]);
+
+    /// Model Exchange: takes the continuous states from `x` (STATE_COUNT long, finite).
+    fn set_continuous_states(&mut self, x: &[f64]);
+
+    /// Model Exchange: writes the states' time derivatives into `dx`.
+    fn derivatives(&mut self, dx: &mut [f64]);
+
+    /// Model Exchange: writes the states' nominal magnitudes into `x`.
+    fn nominals(&self, x: &mut [f64]);
+
+    /// Model Exchange: writes the event indicators into `z` (EVENT_INDICATOR_COUNT long).
+    fn event_indicators(&mut self, z: &mut [f64]);
+
+    /// Model Exchange: one event iteration at the current time. Returns
+    /// whether the continuous states changed and the next time event, if any.
+    fn event_update(&mut self) -> (bool, Option<f64>);
 }
 
 impl<M> Variable<M> {
@@ -152,6 +184,7 @@ impl<M> Variable<M> {
             display_unit: None,
             min: None,
             max: None,
+            derivative_of: None,
             access,
         }
     }
@@ -171,6 +204,28 @@ impl<M> Variable<M> {
                 name,
                 value_reference,
                 Causality::Output,
+                Variability::Continuous,
+                description,
+                access,
+            )
+        }
+    }
+
+    /// A continuous Real local variable (a state derivative not otherwise an output).
+    pub fn local(
+        name: &'static str,
+        value_reference: u32,
+        unit: &'static str,
+        description: &'static str,
+        get: fn(&M) -> f64,
+    ) -> Self {
+        let access = Access::Real { get, set: None };
+        Self {
+            unit,
+            ..Self::new(
+                name,
+                value_reference,
+                Causality::Local,
                 Variability::Continuous,
                 description,
                 access,
@@ -283,6 +338,14 @@ impl<M> Variable<M> {
     pub fn at_least(self, min: f64) -> Self {
         Self {
             min: Some(min),
+            ..self
+        }
+    }
+
+    /// Declares it the time derivative of the continuous state named `state`.
+    pub fn derivative_of(self, state: &'static str) -> Self {
+        Self {
+            derivative_of: Some(state),
             ..self
         }
     }

@@ -2,7 +2,8 @@
 
 use super::{FmuModel, Variable};
 use crate::control::ControlMode;
-use crate::simulator::Simulator;
+use crate::model::STATE_COUNT;
+use crate::simulator::{Simulator, EVENT_INDICATOR_COUNT};
 
 /// The FMU's modelIdentifier: the name of its shared library.
 pub const MODEL_IDENTIFIER: &str = "Hexacopter";
@@ -58,13 +59,16 @@ fn outputs() -> Vec<V> {
         }),
         V::output("vx", 4, "m/s", "Velocity x, earth frame", |s| {
             s.state().velocity.x
-        }),
+        })
+        .derivative_of("x"),
         V::output("vy", 5, "m/s", "Velocity y, earth frame", |s| {
             s.state().velocity.y
-        }),
+        })
+        .derivative_of("y"),
         V::output("vz", 6, "m/s", "Velocity z, earth frame", |s| {
             s.state().velocity.z
-        }),
+        })
+        .derivative_of("z"),
         V::output(
             "q0",
             7,
@@ -207,6 +211,49 @@ fn outputs() -> Vec<V> {
         }),
     ]);
     v
+}
+
+/// The derivatives of the states that are not themselves states (Model
+/// Exchange): accelerations, quaternion rates, angular accelerations.
+fn state_derivatives() -> Vec<V> {
+    macro_rules! der {
+        ($name:literal, $vr:expr, $state:literal, $unit:literal, $desc:literal, $k:expr) => {
+            V::local($name, $vr, $unit, $desc, |s| s.current_derivatives()[$k]).derivative_of($state)
+        };
+    }
+    vec![
+        der!("der(vx)", 40, "vx", "m/s2", "Acceleration x, earth frame", 3),
+        der!("der(vy)", 41, "vy", "m/s2", "Acceleration y, earth frame", 4),
+        der!("der(vz)", 42, "vz", "m/s2", "Acceleration z, earth frame", 5),
+        der!("der(q0)", 43, "q0", "1/s", "Quaternion rate, eq. (12)", 6),
+        der!("der(q1)", 44, "q1", "1/s", "Quaternion rate, eq. (12)", 7),
+        der!("der(q2)", 45, "q2", "1/s", "Quaternion rate, eq. (12)", 8),
+        der!("der(q3)", 46, "q3", "1/s", "Quaternion rate, eq. (12)", 9),
+        der!(
+            "der(p)",
+            47,
+            "p",
+            "rad/s2",
+            "Angular acceleration about body x",
+            10
+        ),
+        der!(
+            "der(q)",
+            48,
+            "q",
+            "rad/s2",
+            "Angular acceleration about body y",
+            11
+        ),
+        der!(
+            "der(r)",
+            49,
+            "r",
+            "rad/s2",
+            "Angular acceleration about body z",
+            12
+        ),
+    ]
 }
 
 fn inputs() -> Vec<V> {
@@ -501,6 +548,7 @@ impl FmuModel for Simulator {
     fn variables() -> Vec<V> {
         [
             outputs(),
+            state_derivatives(),
             inputs(),
             airframe_parameters(),
             initial_pose_and_solver(),
@@ -523,5 +571,38 @@ impl FmuModel for Simulator {
 
     fn time(&self) -> f64 {
         Simulator::time(self)
+    }
+
+    const STATE_COUNT: usize = STATE_COUNT;
+    const EVENT_INDICATOR_COUNT: usize = EVENT_INDICATOR_COUNT;
+
+    fn set_time(&mut self, time: f64) {
+        Simulator::set_time(self, time)
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&Simulator::continuous_states(self));
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        let x: &[f64; STATE_COUNT] = x.try_into().expect("the boundary checks the length");
+        Simulator::set_continuous_states(self, x)
+    }
+
+    fn derivatives(&mut self, dx: &mut [f64]) {
+        dx.copy_from_slice(&Simulator::derivatives(self));
+    }
+
+    fn nominals(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.nominals_of_continuous_states());
+    }
+
+    fn event_indicators(&mut self, z: &mut [f64]) {
+        z.copy_from_slice(&Simulator::event_indicators(self));
+    }
+
+    fn event_update(&mut self) -> (bool, Option<f64>) {
+        let update = Simulator::event_update(self);
+        (update.states_changed, update.next_event_time)
     }
 }

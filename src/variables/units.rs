@@ -90,6 +90,11 @@ pub const UNITS: &[UnitDef] = &[
         display: &[],
     },
     UnitDef {
+        name: "rad/s2",
+        base: [0, 0, -2, 0, 0, 0, 0, 1],
+        display: &[("deg/s2", DEG_PER_RAD)],
+    },
+    UnitDef {
         name: "1/s2",
         base: [0, 0, -2, 0, 0, 0, 0, 0],
         display: &[],

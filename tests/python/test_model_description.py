@@ -31,7 +31,8 @@ EnterInitializationMode ExitInitializationMode Terminate Reset GetReal GetIntege
 SetReal SetInteger SetBoolean SetString GetFMUstate SetFMUstate FreeFMUstate SerializedFMUstateSize
 SerializeFMUstate DeSerializeFMUstate GetDirectionalDerivative SetRealInputDerivatives
 GetRealOutputDerivatives DoStep CancelStep GetStatus GetRealStatus GetIntegerStatus GetBooleanStatus
-GetStringStatus""".split()
+GetStringStatus EnterEventMode NewDiscreteStates EnterContinuousTimeMode CompletedIntegratorStep SetTime
+SetContinuousStates GetDerivatives GetEventIndicators GetContinuousStates GetNominalsOfContinuousStates""".split()
 
 
 def test_fmpy_validation_finds_no_problem(fmu_path):
@@ -69,7 +70,10 @@ def test_value_references_unique_per_type(model_description):
 def test_structure_lists_exactly_the_outputs(model_description):
     outputs = [v for v in model_description.modelVariables if v.causality == "output"]
     assert [u.variable for u in model_description.outputs] == outputs
-    assert [u.variable for u in model_description.initialUnknowns] == outputs
+    derivatives = [v for v in model_description.modelVariables if v.derivative is not None]
+    initial = [v for v in model_description.modelVariables if v in outputs or v in derivatives]
+    assert [u.variable for u in model_description.initialUnknowns] == initial
+    assert [u.variable for u in model_description.derivatives] == derivatives
 
 
 def test_start_values_are_the_binarys_defaults(slave_factory, model_description):
