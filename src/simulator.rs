@@ -14,8 +14,8 @@ mod model_exchange;
 pub use model_exchange::{EventUpdate, EVENT_INDICATOR_COUNT};
 
 use crate::model::{
-    Airframe, EulerAngles, Hexacopter, ParamError, ParamWarning, RigidBodyState, RotorSpeedError,
-    DEFAULT_MAX_STEP,
+    integrator::for_each_substep, Airframe, EulerAngles, Hexacopter, ParamError, ParamWarning,
+    RigidBodyState, RotorSpeedError, DEFAULT_MAX_STEP, ROTOR_COUNT,
 };
 
 /// Parameters, fixed at initialization unless noted.
@@ -94,6 +94,9 @@ pub struct Simulator {
     pub params: Parameters,
     /// Current inputs: rotor speed commands (mode 0) and set points (modes 1, 2).
     pub inputs: Setpoints,
+    /// Time derivatives of the inputs (unit/s): within a step, each input
+    /// follows inputs + slope (t - step start); zero holds them.
+    pub input_slopes: Setpoints,
     plant: Hexacopter,
     controller: CascadedPid,
     /// What the controller decided at its last sample.
@@ -113,6 +116,7 @@ impl Default for Simulator {
         Self {
             params,
             inputs: Setpoints::default(),
+            input_slopes: Setpoints::default(),
             plant,
             controller,
             control: ControlOutput::default(),
@@ -186,11 +190,23 @@ impl Simulator {
     /// the trajectory does not depend on how the caller splits time into steps.
     pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
         let end = time + h;
-        if !self.is_controlled() {
+        if !self.is_controlled() && self.input_slopes.motor_speeds == [0.0; ROTOR_COUNT] {
             self.plant
                 .set_rotor_speeds(&self.inputs.motor_speeds)
                 .map_err(SimError::Input)?;
             self.plant.advance(h);
+        } else if !self.is_controlled() {
+            // Ramped rotor speeds: each RK4 sub-step holds the ramp's value at
+            // its midpoint, second-order accurate like the ramp itself.
+            let mut elapsed = 0.0;
+            let mut result = Ok(());
+            for_each_substep(h, self.params.max_step, |sub| {
+                let speeds = self.inputs_at(elapsed + 0.5 * sub).motor_speeds;
+                result = result.and(self.plant.set_rotor_speeds(&speeds));
+                self.plant.advance(sub);
+                elapsed += sub;
+            });
+            result.map_err(SimError::Input)?;
         } else {
             let tolerance = SAMPLE_TOLERANCE * self.params.control_period;
             let mut t = time;
@@ -199,7 +215,7 @@ impl Simulator {
             while t < end - tolerance {
                 let sample_time = self.next_sample_time();
                 if sample_time <= t + tolerance {
-                    self.sample();
+                    self.sample(t - time);
                     continue;
                 }
                 let target = if sample_time < end - tolerance {
@@ -226,12 +242,29 @@ impl Simulator {
         self.params.control_mode != ControlMode::MotorSpeeds
     }
 
-    /// One controller sample at the current state.
-    fn sample(&mut self) {
+    /// The inputs `elapsed` seconds after the start of the current step.
+    fn inputs_at(&self, elapsed: f64) -> Setpoints {
+        let (u, slope) = (&self.inputs, &self.input_slopes);
+        let at = |value: f64, rate: f64| value + rate * elapsed;
+        Setpoints {
+            motor_speeds: std::array::from_fn(|i| at(u.motor_speeds[i], slope.motor_speeds[i])),
+            roll: at(u.roll, slope.roll),
+            pitch: at(u.pitch, slope.pitch),
+            yaw: at(u.yaw, slope.yaw),
+            x: at(u.x, slope.x),
+            y: at(u.y, slope.y),
+            z: at(u.z, slope.z),
+        }
+    }
+
+    /// One controller sample at the current state, `elapsed` seconds into the
+    /// current step (for ramped inputs).
+    fn sample(&mut self, elapsed: f64) {
         let measurement = Measurement::from_state(self.plant.state());
+        let setpoints = self.inputs_at(elapsed);
         self.control = self
             .controller
-            .update(&measurement, &self.inputs, self.params.control_period);
+            .update(&measurement, &setpoints, self.params.control_period);
         // The allocation never returns a non-finite speed.
         let _ = self.plant.set_rotor_speeds(&self.control.rotor_speeds);
         self.next_sample += 1;

@@ -663,28 +663,40 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     not_offered(c, Call::GetDirectionalDerivative, "providesDirectionalDerivative")
 }
 
-/// fmi2SetRealInputDerivatives: not offered (`canInterpolateInputs="false"`); logs and returns fmi2Error.
+/// fmi2SetRealInputDerivatives: first-order ramps of inputs over the next step.
+///
+/// # Safety
+/// `vr`, `order` and `value` must be NULL or point to `nvr` elements.
 #[no_mangle]
-pub extern "C" fn fmi2SetRealInputDerivatives(
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
 ) -> fmi2Status {
-    not_offered(c, Call::SetRealInputDerivatives, "canInterpolateInputs")
+    with_instance(c, Call::SetRealInputDerivatives, |inst| {
+        let (vrs, orders) = (slice(vr, nvr, "vr")?, slice(order, nvr, "order")?);
+        inst.set_input_derivatives(vrs, orders, slice(value, nvr, "value")?)
+    })
 }
 
-/// fmi2GetRealOutputDerivatives: not offered (`maxOutputDerivativeOrder="false"`); logs and returns fmi2Error.
+/// fmi2GetRealOutputDerivatives: first derivatives of the state outputs.
+///
+/// # Safety
+/// `vr`, `order` and `value` must be NULL or point to `nvr` elements.
 #[no_mangle]
-pub extern "C" fn fmi2GetRealOutputDerivatives(
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
 ) -> fmi2Status {
-    not_offered(c, Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder")
+    with_instance(c, Call::GetRealOutputDerivatives, |inst| {
+        let (vrs, orders) = (slice(vr, nvr, "vr")?, slice(order, nvr, "order")?);
+        inst.get_output_derivatives(vrs, orders, slice_mut(value, nvr, "value")?)
+    })
 }
 
 // ---------------------------------------------------------------- co-simulation

@@ -149,7 +149,7 @@ impl<M: FmuModel> Instance<M> {
         Ok(fmi2OK)
     }
 
-    fn find(&self, base: BaseType, vr: u32) -> Result<&Variable<M>, Failure> {
+    pub(super) fn find(&self, base: BaseType, vr: u32) -> Result<&Variable<M>, Failure> {
         self.lookup[base as usize]
             .get(vr as usize)
             .copied()
@@ -239,6 +239,10 @@ impl<M: FmuModel> Instance<M> {
             let v = &self.variables[index];
             if v.causality == Causality::Parameter {
                 self.parameters_changed = true;
+            }
+            // A value set without a derivative holds over the step.
+            if let Some(set_slope) = v.set_slope {
+                set_slope(&mut self.model, 0.0);
             }
             write(&v.access, &mut self.model, value);
         }

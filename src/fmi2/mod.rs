@@ -5,6 +5,7 @@
 pub mod ffi;
 pub mod fmu_state;
 pub mod instance;
+pub mod io_derivatives;
 pub mod logger;
 pub mod model_exchange;
 pub mod states;

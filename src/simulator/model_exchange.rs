@@ -90,7 +90,7 @@ impl Simulator {
         let mut states_changed = false;
         if self.is_controlled() {
             while self.next_sample_time() <= self.time + SAMPLE_TOLERANCE * self.params.control_period {
-                self.sample();
+                self.sample(0.0);
             }
         }
         self.apply_motor_inputs();

@@ -100,6 +100,8 @@ pub struct Variable<M> {
     pub max: Option<f64>,
     /// For a state derivative: the name of the state it is the derivative of.
     pub derivative_of: Option<&'static str>,
+    /// For a Real input: writes its time derivative (fmi2SetRealInputDerivatives).
+    pub set_slope: Option<fn(&mut M, f64)>,
     /// How to read and write it.
     pub access: Access<M>,
 }
@@ -185,6 +187,7 @@ impl<M> Variable<M> {
             min: None,
             max: None,
             derivative_of: None,
+            set_slope: None,
             access,
         }
     }
@@ -338,6 +341,14 @@ impl<M> Variable<M> {
     pub fn at_least(self, min: f64) -> Self {
         Self {
             min: Some(min),
+            ..self
+        }
+    }
+
+    /// For an input: accepts a first-order time derivative through `set_slope`.
+    pub fn with_slope(self, set_slope: fn(&mut M, f64)) -> Self {
+        Self {
+            set_slope: Some(set_slope),
             ..self
         }
     }

@@ -15,7 +15,7 @@ type V = Variable<S>;
 /// motor index inside the accessor expressions.
 macro_rules! per_motor {
     ($constructor:ident, $name:literal, $vr:expr, $unit:literal, $desc:literal, |$s:ident, $i:ident| $get:expr
-     $(, |$t:ident, $x:ident| $set:expr)?) => {{
+     $(, |$t:ident, $x:ident| $set:expr, |$u:ident, $r:ident| $slope:expr)?) => {{
         macro_rules! at {
             ($k:literal) => {{
                 const $i: usize = $k;
@@ -27,6 +27,7 @@ macro_rules! per_motor {
                     |$s: &S| $get,
                     $(|$t: &mut S, $x: f64| $set,)?
                 )
+                $(.with_slope(|$u: &mut S, $r: f64| $slope))?
                 .display("rpm")
             }};
         }
@@ -256,6 +257,21 @@ fn state_derivatives() -> Vec<V> {
     ]
 }
 
+/// A set point input `inputs.$field` with its slope `input_slopes.$field`.
+macro_rules! set_point {
+    ($name:literal, $vr:expr, $unit:literal, $desc:literal, $field:ident) => {
+        V::input(
+            $name,
+            $vr,
+            $unit,
+            $desc,
+            |s| s.inputs.$field,
+            |s, x| s.inputs.$field = x,
+        )
+        .with_slope(|s, rate| s.input_slopes.$field = rate)
+    };
+}
+
 fn inputs() -> Vec<V> {
     let mut v: Vec<V> = per_motor!(
         input,
@@ -264,60 +280,34 @@ fn inputs() -> Vec<V> {
         "rad/s",
         "Commanded rotor speed (control_mode 0), clamped to [0, motor_speed_max]",
         |s, I| s.inputs.motor_speeds[I],
-        |s, w| s.inputs.motor_speeds[I] = w
+        |s, w| s.inputs.motor_speeds[I] = w,
+        |s, rate| s.input_slopes.motor_speeds[I] = rate
     )
     .into();
     v.extend([
-        V::input(
-            "roll_ref",
-            106,
-            "rad",
-            "Roll set point (control_mode 1)",
-            |s| s.inputs.roll,
-            |s, x| s.inputs.roll = x,
-        )
-        .display("deg"),
-        V::input(
-            "pitch_ref",
-            107,
-            "rad",
-            "Pitch set point (control_mode 1)",
-            |s| s.inputs.pitch,
-            |s, x| s.inputs.pitch = x,
-        )
-        .display("deg"),
-        V::input(
-            "yaw_ref",
-            108,
-            "rad",
-            "Yaw set point (control_modes 1, 2)",
-            |s| s.inputs.yaw,
-            |s, x| s.inputs.yaw = x,
-        )
-        .display("deg"),
-        V::input(
+        set_point!("roll_ref", 106, "rad", "Roll set point (control_mode 1)", roll).display("deg"),
+        set_point!("pitch_ref", 107, "rad", "Pitch set point (control_mode 1)", pitch).display("deg"),
+        set_point!("yaw_ref", 108, "rad", "Yaw set point (control_modes 1, 2)", yaw).display("deg"),
+        set_point!(
             "x_ref",
             109,
             "m",
             "Position x set point, earth frame (control_mode 2)",
-            |s| s.inputs.x,
-            |s, x| s.inputs.x = x,
+            x
         ),
-        V::input(
+        set_point!(
             "y_ref",
             110,
             "m",
             "Position y set point, earth frame (control_mode 2)",
-            |s| s.inputs.y,
-            |s, x| s.inputs.y = x,
+            y
         ),
-        V::input(
+        set_point!(
             "z_ref",
             111,
             "m",
             "Altitude set point, earth frame (control_modes 1, 2)",
-            |s| s.inputs.z,
-            |s, x| s.inputs.z = x,
+            z
         ),
     ]);
     v
