@@ -207,6 +207,56 @@ fn the_fmi_level_state_is_restored() {
     assert!(fresh.do_step(0.5, 0.6).is_err());
 }
 
+/// Model Exchange: the importer owns time and the continuous states; a
+/// snapshot taken mid-integration brings back both, and the mode.
+#[test]
+fn model_exchange_states_are_saved_too() {
+    const N: usize = <Simulator as FmuModel>::STATE_COUNT;
+    let mut inst = instance(Interface::ModelExchange);
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.model.params.control_mode = ControlMode::Attitude;
+    inst.exit_initialization_mode().unwrap();
+    assert_eq!(inst.state, State::EventMode);
+    inst.enter_continuous_time_mode().unwrap();
+    // Explicit Euler, as a simple importer would integrate.
+    let euler = |inst: &mut Inst, steps: usize| -> Vec<u64> {
+        let (mut x, mut dx) = ([0.0; N], [0.0; N]);
+        let mut trace = Vec::new();
+        for _ in 0..steps {
+            let t = inst.model.time();
+            inst.model.inputs.z = 2.0;
+            inst.get_continuous_states(&mut x).unwrap();
+            inst.get_derivatives(&mut dx).unwrap();
+            for (x, dx) in x.iter_mut().zip(dx) {
+                *x += 1e-3 * dx;
+            }
+            inst.set_time(t + 1e-3).unwrap();
+            inst.set_continuous_states(&x).unwrap();
+            trace.extend(x.iter().map(|v| v.to_bits()));
+        }
+        trace
+    };
+    euler(&mut inst, 200);
+    let saved = inst.get_fmu_state();
+    let bytes = serialize(&inst);
+    let a = euler(&mut inst, 200);
+    inst.enter_event_mode().unwrap();
+    inst.set_fmu_state(&saved).unwrap();
+    assert_eq!(inst.state, State::ContinuousTimeMode);
+    assert!(euler(&mut inst, 200) == a);
+
+    let mut fresh = instance(Interface::ModelExchange);
+    fresh
+        .set_fmu_state(&fresh.deserialize_fmu_state(&bytes).unwrap())
+        .unwrap();
+    assert!(euler(&mut fresh, 200) == a);
+    // A Model Exchange state does not fit a Co-Simulation instance.
+    let mut cs = instance(Interface::CoSimulation);
+    let refused = cs.set_fmu_state(&saved).unwrap_err();
+    assert!(refused.message.contains("ModelExchange"), "{}", refused.message);
+}
+
 #[test]
 fn reusing_snapshot_memory_overwrites_it() {
     let flight = Flight::Position;

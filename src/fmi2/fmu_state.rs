@@ -345,11 +345,12 @@ impl SerializableModel for Simulator {
         if !time.is_finite() {
             return Err(format!("time {time} is not finite"));
         }
+        // Finite, as fmi2SetContinuousStates guarantees (not necessarily unit:
+        // a Model Exchange importer owns the quaternion between events).
         let state = self.state();
-        let norm = state.attitude.norm();
-        if !state.is_finite() || norm == 0.0 {
+        if !state.is_finite() {
             return Err(format!(
-                "the rigid-body state {:?} is not finite or its quaternion is zero",
+                "the rigid-body state {:?} is not finite",
                 state.to_array()
             ));
         }
