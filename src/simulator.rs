@@ -9,8 +9,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::DEFAULT_SAMPLE_PERIOD;
 use crate::control::{CascadedPid, ControlMode, ControlOutput, Gains, Limits, Measurement, Setpoints};
+mod linearization;
 mod model_exchange;
 
+pub use linearization::{Tangents, LINEARIZED_OUTPUT_COUNT};
 pub use model_exchange::{EventUpdate, EVENT_INDICATOR_COUNT};
 
 use crate::model::{

@@ -643,24 +643,31 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 
 // ---------------------------------------------------------------- not offered
 
-fn not_offered(c: fmi2Component, call: Call, flag: &str) -> fmi2Status {
-    with_instance(c, call, |_| {
-        Err(error(format!("not supported ({flag}=\"false\")")))
-    })
-}
-
-/// fmi2GetDirectionalDerivative: not offered (`providesDirectionalDerivative="false"`); logs and returns fmi2Error.
+/// fmi2GetDirectionalDerivative: exact (forward-mode dual numbers).
+///
+/// # Safety
+/// Each array must be NULL or hold the number of elements its count says.
 #[no_mangle]
-pub extern "C" fn fmi2GetDirectionalDerivative(
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
-    _vUnknown_ref: *const fmi2ValueReference,
-    _nUnknown: usize,
-    _vKnown_ref: *const fmi2ValueReference,
-    _nKnown: usize,
-    _dvKnown: *const fmi2Real,
-    _dvUnknown: *mut fmi2Real,
+    vUnknown_ref: *const fmi2ValueReference,
+    nUnknown: usize,
+    vKnown_ref: *const fmi2ValueReference,
+    nKnown: usize,
+    dvKnown: *const fmi2Real,
+    dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    not_offered(c, Call::GetDirectionalDerivative, "providesDirectionalDerivative")
+    with_instance(c, Call::GetDirectionalDerivative, |inst| {
+        let unknown = slice(vUnknown_ref, nUnknown, "vUnknown_ref")?;
+        let known = slice(vKnown_ref, nKnown, "vKnown_ref")?;
+        let seeds = slice(dvKnown, nKnown, "dvKnown")?;
+        inst.get_directional_derivative(
+            unknown,
+            known,
+            seeds,
+            slice_mut(dvUnknown, nUnknown, "dvUnknown")?,
+        )
+    })
 }
 
 /// fmi2SetRealInputDerivatives: first-order ramps of inputs over the next step.

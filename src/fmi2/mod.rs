@@ -2,6 +2,7 @@
 //! the model through [`crate::variables::FmuModel`], instantiated for the
 //! hexacopter [`crate::simulator::Simulator`] in `ffi`.
 
+pub mod directional;
 pub mod ffi;
 pub mod fmu_state;
 pub mod instance;

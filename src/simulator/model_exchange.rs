@@ -44,7 +44,7 @@ impl Simulator {
 
     /// In mode 0 the rotor speeds follow the inputs directly in Model Exchange
     /// (there is no communication step to hold them over).
-    fn apply_motor_inputs(&mut self) {
+    pub(super) fn apply_motor_inputs(&mut self) {
         if !self.is_controlled() {
             // Inputs are checked for finiteness when set.
             let _ = self.plant.set_rotor_speeds(&self.inputs.motor_speeds);

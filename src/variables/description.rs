@@ -137,7 +137,7 @@ pub fn model_description() -> md::FmiModelDescription {
             can_not_use_memory_management_functions: Some(true),
             can_get_and_set_fmu_state: Some(true),
             can_serialize_fmu_state: Some(true),
-            provides_directional_derivative: Some(false),
+            provides_directional_derivative: Some(true),
             ..md::ModelExchange::new(MODEL_IDENTIFIER)
         }),
         co_simulation: Some(md::CoSimulation {
@@ -150,7 +150,7 @@ pub fn model_description() -> md::FmiModelDescription {
             can_not_use_memory_management_functions: Some(true),
             can_get_and_set_fmu_state: Some(true),
             can_serialize_fmu_state: Some(true),
-            provides_directional_derivative: Some(false),
+            provides_directional_derivative: Some(true),
             ..md::CoSimulation::new(MODEL_IDENTIFIER)
         }),
         unit_definitions: Some(unit_definitions()),

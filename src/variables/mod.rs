@@ -67,6 +67,20 @@ pub enum Access<M> {
     },
 }
 
+/// Where a variable sits in the model's linearization
+/// ([`FmuModel::directional_derivative`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Slot {
+    /// The k-th continuous state (a seed, and its own tangent as an unknown).
+    State(usize),
+    /// The derivative of the k-th continuous state (an unknown).
+    Derivative(usize),
+    /// The k-th linearized input (a seed).
+    Input(usize),
+    /// The k-th linearized output (an unknown).
+    Output(usize),
+}
+
 /// FMI base type of a variable: value references are unique per base type.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum BaseType {
@@ -102,6 +116,8 @@ pub struct Variable<M> {
     pub derivative_of: Option<&'static str>,
     /// For a Real input: writes its time derivative (fmi2SetRealInputDerivatives).
     pub set_slope: Option<fn(&mut M, f64)>,
+    /// Its place in the linearization, if it has one.
+    pub slot: Option<Slot>,
     /// How to read and write it.
     pub access: Access<M>,
 }
@@ -162,6 +178,23 @@ pub trait FmuModel: Clone + Default + 'static {
     /// Model Exchange: writes the event indicators into `z` (EVENT_INDICATOR_COUNT long).
     fn event_indicators(&mut self, z: &mut [f64]);
 
+    /// Number of inputs with [`Slot::Input`].
+    const LINEARIZED_INPUT_COUNT: usize;
+
+    /// Number of outputs with [`Slot::Output`].
+    const LINEARIZED_OUTPUT_COUNT: usize;
+
+    /// Tangents along a seed of states (STATE_COUNT) and inputs
+    /// (LINEARIZED_INPUT_COUNT): writes those of the state derivatives
+    /// (STATE_COUNT) and of the outputs (LINEARIZED_OUTPUT_COUNT). Exact.
+    fn directional_derivative(
+        &mut self,
+        d_states: &[f64],
+        d_inputs: &[f64],
+        d_derivatives: &mut [f64],
+        d_outputs: &mut [f64],
+    );
+
     /// Model Exchange: one event iteration at the current time. Returns
     /// whether the continuous states changed and the next time event, if any.
     fn event_update(&mut self) -> (bool, Option<f64>);
@@ -188,6 +221,7 @@ impl<M> Variable<M> {
             max: None,
             derivative_of: None,
             set_slope: None,
+            slot: None,
             access,
         }
     }
@@ -349,6 +383,14 @@ impl<M> Variable<M> {
     pub fn with_slope(self, set_slope: fn(&mut M, f64)) -> Self {
         Self {
             set_slope: Some(set_slope),
+            ..self
+        }
+    }
+
+    /// With a place in the linearization.
+    pub fn slot(self, slot: Slot) -> Self {
+        Self {
+            slot: Some(slot),
             ..self
         }
     }

@@ -1,9 +1,10 @@
 //! The hexacopter's variable table (names fixed by docs/interface.md).
 
+use super::Slot;
 use super::{FmuModel, Variable};
 use crate::control::ControlMode;
-use crate::model::STATE_COUNT;
-use crate::simulator::{Simulator, EVENT_INDICATOR_COUNT};
+use crate::model::{ROTOR_COUNT, STATE_COUNT};
+use crate::simulator::{Simulator, EVENT_INDICATOR_COUNT, LINEARIZED_OUTPUT_COUNT};
 
 /// The FMU's modelIdentifier: the name of its shared library.
 pub const MODEL_IDENTIFIER: &str = "Hexacopter";
@@ -534,6 +535,49 @@ fn controller_parameters() -> Vec<V> {
     ]
 }
 
+/// The continuous states by name, in the order of `RigidBodyState::to_array`.
+const STATES: [&str; STATE_COUNT] = [
+    "x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "p", "q", "r",
+];
+
+/// The linearized outputs by name, in the order of `Simulator::directional_derivative`.
+const LINEARIZED_OUTPUTS: [&str; 7] = [
+    "roll",
+    "pitch",
+    "yaw",
+    "thrust",
+    "torque_roll",
+    "torque_pitch",
+    "torque_yaw",
+];
+
+/// Each variable's place in the linearization, found by its name.
+fn slot_of(name: &str) -> Option<Slot> {
+    let motor = |prefix: &str| {
+        let index = name
+            .strip_prefix(prefix)?
+            .strip_suffix(']')?
+            .parse::<usize>()
+            .ok()?;
+        (1..=ROTOR_COUNT).contains(&index).then(|| index - 1)
+    };
+    if let Some(k) = STATES.iter().position(|s| *s == name) {
+        return Some(Slot::State(k));
+    }
+    if let Some(k) = STATES
+        .iter()
+        .position(|s| name.strip_prefix("der(").and_then(|n| n.strip_suffix(')')) == Some(s))
+    {
+        return Some(Slot::Derivative(k));
+    }
+    if let Some(k) = LINEARIZED_OUTPUTS.iter().position(|s| *s == name) {
+        return Some(Slot::Output(k));
+    }
+    motor("motor_speed[")
+        .map(|i| Slot::Output(LINEARIZED_OUTPUTS.len() + i))
+        .or_else(|| motor("motor_speed_cmd[").map(Slot::Input))
+}
+
 impl FmuModel for Simulator {
     fn variables() -> Vec<V> {
         [
@@ -546,6 +590,10 @@ impl FmuModel for Simulator {
         ]
         .into_iter()
         .flatten()
+        .map(|v| Variable {
+            slot: slot_of(&v.name),
+            ..v
+        })
         .collect()
     }
 
@@ -589,6 +637,23 @@ impl FmuModel for Simulator {
 
     fn event_indicators(&mut self, z: &mut [f64]) {
         z.copy_from_slice(&Simulator::event_indicators(self));
+    }
+
+    const LINEARIZED_INPUT_COUNT: usize = ROTOR_COUNT;
+    const LINEARIZED_OUTPUT_COUNT: usize = LINEARIZED_OUTPUT_COUNT;
+
+    fn directional_derivative(
+        &mut self,
+        d_states: &[f64],
+        d_inputs: &[f64],
+        d_derivatives: &mut [f64],
+        d_outputs: &mut [f64],
+    ) {
+        let d_states = d_states.try_into().expect("the boundary sizes the seeds");
+        let d_inputs = d_inputs.try_into().expect("the boundary sizes the seeds");
+        let tangents = Simulator::directional_derivative(self, d_states, d_inputs);
+        d_derivatives.copy_from_slice(&tangents.derivatives);
+        d_outputs.copy_from_slice(&tangents.outputs);
     }
 
     fn event_update(&mut self) -> (bool, Option<f64>) {

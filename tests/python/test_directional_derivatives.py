@@ -1,0 +1,113 @@
+"""fmi2GetDirectionalDerivative: exact Jacobians, checked against central
+finite differences through the FMU and against the known hover structure."""
+
+import ctypes
+import sys
+
+import numpy as np
+import pytest
+from fmpy.fmi2 import FMU2Model
+
+from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "scripts"))
+from linearize import hover_linearization  # noqa: E402
+
+STATES = ["x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "p", "q", "r"]
+DERIVATIVES = ["vx", "vy", "vz", "der(vx)", "der(vy)", "der(vz)", "der(q0)", "der(q1)", "der(q2)", "der(q3)",
+               "der(p)", "der(q)", "der(r)"]
+INPUTS = [f"motor_speed_cmd[{i}]" for i in range(1, 7)]
+OUTPUTS = ["roll", "pitch", "yaw", "thrust", "torque_roll", "torque_pitch", "torque_yaw"]
+
+
+@pytest.fixture(scope="module")
+def hover(fmu_path):
+    return hover_linearization(fmu_path)
+
+
+def test_hover_structure(hover, starts):
+    A, B, states, inputs = hover
+    g = starts["g"]
+    assert states == STATES
+    i = {n: k for k, n in enumerate(STATES)}
+    # A small pitch theta at level hover is dq2 = theta/2, so d(ax)/d(pitch) = g:
+    assert 0.5 * A[i["vx"], i["q2"]] == pytest.approx(g, rel=1e-12)
+    # and a small roll phi is dq1 = phi/2: d(ay)/d(roll) = -g.
+    assert 0.5 * A[i["vy"], i["q1"]] == pytest.approx(-g, rel=1e-12)
+    np.testing.assert_array_equal(A[:3, 3:6], np.eye(3))  # d(xi)/dt = v
+    np.testing.assert_allclose(A[i["q1"]:i["q3"] + 1, i["p"]:], 0.5 * np.eye(3), rtol=1e-15)  # S(identity)
+    assert np.all(A[:, :3] == 0)  # nothing depends on position
+    w_h = np.sqrt(starts["mass"] * g / (6 * starts["C_T"]))
+    np.testing.assert_allclose(B[i["vz"]], 2 * starts["C_T"] * w_h / starts["mass"], rtol=1e-12)
+    # Roll torque per eq. (18): motors 1-3 negative, 4-6 positive, 2 and 5 twice as strong.
+    roll = B[i["p"]] * starts["Jxx"] / (2 * w_h * starts["C_T"] * starts["arm_length"])
+    np.testing.assert_allclose(roll, [-0.5, -1, -0.5, 0.5, 1, 0.5], atol=1e-12)
+
+
+@pytest.fixture
+def me_instance(model_description, unzipped, vrs):
+    fmu = FMU2Model(guid=model_description.guid, unzipDirectory=unzipped,
+                    modelIdentifier=model_description.modelExchange.modelIdentifier, instanceName="jacobian")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setReal([vrs["z0"]], [50.0])
+    fmu.exitInitializationMode()
+    fmu.newDiscreteStates()
+    fmu.enterContinuousTimeMode()
+    yield fmu
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+def random_point(rng):
+    q = rng.normal(size=4)
+    q /= np.linalg.norm(q)
+    x = np.concatenate([rng.uniform(-5, 5, 2), [50.0], rng.uniform(-3, 3, 3), q, rng.uniform(-3, 3, 3)])
+    return x, rng.uniform(150, 400, 6)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_agrees_with_central_differences(me_instance, vrs, seed):
+    fmu = me_instance
+    rng = np.random.default_rng(seed)
+    x, w = random_point(rng)
+    fmu.setReal([vrs[n] for n in INPUTS], list(w))
+
+    def f(x_, w_):
+        fmu.setContinuousStates((ctypes.c_double * 13)(*x_), 13)
+        fmu.setReal([vrs[n] for n in INPUTS], list(w_))
+        dx = (ctypes.c_double * 13)()
+        fmu.getDerivatives(dx, 13)
+        return np.array(dx), np.array(fmu.getReal([vrs[n] for n in OUTPUTS]))
+
+    def exact(known):
+        f(x, w)
+        unknowns = [vrs[n] for n in DERIVATIVES + OUTPUTS]
+        column = np.array(fmu.getDirectionalDerivative(unknowns, [vrs[known]], [1.0]))
+        return column[:13], column[13:]
+
+    for j, known in enumerate(STATES + INPUTS):
+        h = 1e-6 * max(1.0, abs((list(x) + list(w))[j]))
+        dx, dw = np.zeros(13), np.zeros(6)
+        (dx if j < 13 else dw)[j % 13 if j < 13 else j - 13] = h
+        (fp, yp), (fm, ym) = f(x + dx, w + dw), f(x - dx, w - dw)
+        fd_f, fd_y = (fp - fm) / (2 * h), (yp - ym) / (2 * h)
+        ex_f, ex_y = exact(known)
+        # The dynamics are quadratic in every variable, so central differences
+        # have no truncation error; rounding leaves ~1e-10 of the column's scale.
+        assert np.linalg.norm(ex_f - fd_f) <= 1e-6 * max(1.0, np.linalg.norm(ex_f)), known
+        assert np.linalg.norm(ex_y - fd_y) <= 1e-6 * max(1.0, np.linalg.norm(ex_y)), known
+
+
+def test_unknowns_and_knowns_are_checked(slave_factory, vrs):
+    s = slave_factory()
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    s.fmu.exitInitializationMode()
+    assert s.call("getDirectionalDerivative", [vrs["der(vx)"]], [vrs["mass"]], [1.0]) == 3
+    assert s.logged("fmi2GetDirectionalDerivative", "mass is not a continuous state or an input")
+    assert s.call("getDirectionalDerivative", [vrs["x_error"]], [vrs["z"]], [1.0]) == 3
+    assert s.logged("fmi2GetDirectionalDerivative", "no directional derivative of x_error")
+    assert s.call("getDirectionalDerivative", [vrs["der(vz)"]], [vrs["z"]], [float("nan")]) == 3
+    assert s.call("getDirectionalDerivative", [vrs["z"]], [vrs["z"]], [2.0]) == 0
