@@ -59,10 +59,28 @@ impl State {
     }
 }
 
-/// Every FMI function that takes an instance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum Call {
+/// Declares [`Call`] and its names from one list.
+macro_rules! calls {
+    ($($call:ident),* $(,)?) => {
+        /// Every FMI function that takes an instance.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        #[allow(missing_docs)]
+        pub enum Call {
+            $($call),*
+        }
+
+        impl Call {
+            /// The exported function's name, for messages.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(Self::$call => concat!("fmi2", stringify!($call)),)*
+                }
+            }
+        }
+    };
+}
+
+calls!(
     SetDebugLogging,
     FreeInstance,
     SetupExperiment,
@@ -104,7 +122,7 @@ pub enum Call {
     GetEventIndicators,
     GetContinuousStates,
     GetNominalsOfContinuousStates,
-}
+);
 
 use State::*;
 
@@ -160,56 +178,6 @@ const GET_STATE: u16 = mask(&[
 const CS_STATUS: u16 = mask(&[StepComplete, StepFailed, StepCanceled, Terminated]);
 
 impl Call {
-    /// The exported function's name, for messages.
-    pub fn name(self) -> &'static str {
-        macro_rules! names {
-            ($($v:ident),*) => { match self { $(Self::$v => concat!("fmi2", stringify!($v)),)* } };
-        }
-        names!(
-            SetDebugLogging,
-            FreeInstance,
-            SetupExperiment,
-            EnterInitializationMode,
-            ExitInitializationMode,
-            Terminate,
-            Reset,
-            GetReal,
-            GetInteger,
-            GetBoolean,
-            GetString,
-            SetReal,
-            SetInteger,
-            SetBoolean,
-            SetString,
-            GetFMUstate,
-            SetFMUstate,
-            FreeFMUstate,
-            SerializedFMUstateSize,
-            SerializeFMUstate,
-            DeSerializeFMUstate,
-            GetDirectionalDerivative,
-            SetRealInputDerivatives,
-            GetRealOutputDerivatives,
-            DoStep,
-            CancelStep,
-            GetStatus,
-            GetRealStatus,
-            GetIntegerStatus,
-            GetBooleanStatus,
-            GetStringStatus,
-            EnterEventMode,
-            NewDiscreteStates,
-            EnterContinuousTimeMode,
-            CompletedIntegratorStep,
-            SetTime,
-            SetContinuousStates,
-            GetDerivatives,
-            GetEventIndicators,
-            GetContinuousStates,
-            GetNominalsOfContinuousStates
-        )
-    }
-
     /// The states in which the standard allows this call. Set* is refined per
     /// variable by the instance (causality, variability, initial).
     const fn legal_states(self) -> u16 {

@@ -78,7 +78,8 @@ fn test() -> Result<(), String> {
 }
 
 /// Criterion's physics step, then in the same run the C baseline of
-/// `../shared/bench/` and the C harness timing fmi2DoStep through the library.
+/// `../shared/bench/`, the C harness timing fmi2DoStep through the library,
+/// and the wall time of the 50 s scenario in fmpy.
 fn bench() -> Result<(), String> {
     run(cargo().args(["bench", "--bench", "physics_step"]))?;
     fmu::build()?;
@@ -96,5 +97,6 @@ fn bench() -> Result<(), String> {
         .arg(format!("-I{}", official.display())))?;
     run(Command::new("target/fmu_step")
         .arg("target/release/libhexacopter.so")
-        .arg(hexacopter::variables::guid::<hexacopter::simulator::Simulator>()))
+        .arg(hexacopter::variables::guid::<hexacopter::simulator::Simulator>()))?;
+    run(Command::new(python::venv()?).args(["benches/scenario_wall_time.py", "target/fmu/Hexacopter.fmu"]))
 }
