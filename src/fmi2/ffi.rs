@@ -13,7 +13,7 @@ use super::states::{Call, Interface, State};
 use super::types::fmi2Status::*;
 use super::types::*;
 use crate::simulator::Simulator;
-use crate::variables::{guid, Access, BaseType};
+use crate::variables::{guid, Access, BaseType, FmuModel};
 
 type Model = Simulator;
 type Inst = Instance<Model>;
@@ -28,7 +28,16 @@ fn error(message: impl Into<String>) -> Failure {
 /// Runs `body` on the instance behind `c` if `call` is legal in its state,
 /// logs a failure as "fmi2Xxx: reason", and turns a panic into fmi2Fatal.
 fn with_instance(c: fmi2Component, call: Call, body: impl FnOnce(&mut Inst) -> CallResult) -> fmi2Status {
-    let p = c as *mut Inst;
+    guard::<Model>(c, call, body)
+}
+
+/// [`with_instance`] for any model (the tests use one that panics).
+pub(crate) fn guard<M: FmuModel>(
+    c: fmi2Component,
+    call: Call,
+    body: impl FnOnce(&mut Instance<M>) -> CallResult,
+) -> fmi2Status {
+    let p = c as *mut Instance<M>;
     if p.is_null() {
         return fmi2Error;
     }
@@ -311,8 +320,7 @@ fn set_values<C: Copy, T: Copy + Into<f64> + std::fmt::Display>(
     with_instance(c, call, |inst| {
         // SAFETY: the importer passes arrays of nvr elements (or NULL, refused).
         let (vrs, values) = unsafe { (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?) };
-        let values: Vec<T> = values.iter().map(|&v| convert(v)).collect();
-        inst.set(base, vrs, &values, write)
+        inst.set(base, vrs, values, convert, write)
     })
 }
 

@@ -205,17 +205,20 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    /// fmi2SetReal / fmi2SetInteger / fmi2SetBoolean. Every value is checked
+    /// fmi2SetReal / fmi2SetInteger / fmi2SetBoolean, with `convert` from the
+    /// C value (fmi2Boolean is an int). Every value is checked
     /// (known reference, writable now, finite, within min/max) before any is
     /// stored, so a rejected call changes nothing.
-    pub fn set<T: Copy + Into<f64> + std::fmt::Display>(
+    pub fn set<C: Copy, T: Copy + Into<f64> + std::fmt::Display>(
         &mut self,
         base: BaseType,
         vrs: &[u32],
-        values: &[T],
+        values: &[C],
+        convert: impl Fn(C) -> T,
         write: impl Fn(&Access<M>, &mut M, T),
     ) -> CallResult {
-        for (vr, &value) in vrs.iter().zip(values) {
+        for (vr, &raw) in vrs.iter().zip(values) {
+            let value = convert(raw);
             let v = self.find(base, *vr)?;
             self.check_writable(v)?;
             let x: f64 = value.into();
@@ -234,7 +237,8 @@ impl<M: FmuModel> Instance<M> {
                 )));
             }
         }
-        for (vr, &value) in vrs.iter().zip(values) {
+        for (vr, &raw) in vrs.iter().zip(values) {
+            let value = convert(raw);
             let index = self.lookup[base as usize][*vr as usize].expect("checked above") as usize;
             let v = &self.variables[index];
             if v.causality == Causality::Parameter {

@@ -9,5 +9,7 @@ pub mod instance;
 pub mod io_derivatives;
 pub mod logger;
 pub mod model_exchange;
+#[cfg(test)]
+mod panic_tests;
 pub mod states;
 pub mod types;

@@ -251,3 +251,13 @@ def test_two_instances_are_independent(slave_factory, vrs, starts):
         z = s.fmu.getReal([vrs["z"]])[0]
         expected = 0.5 * a * t**2 if a > 0 else 0.0
         assert z == pytest.approx(expected, rel=1e-9, abs=1e-12)
+
+
+def test_tunable_gain_changes_during_the_run(slave_factory, vrs):
+    s = slave_factory()
+    in_state(s, "StepComplete", vrs)
+    assert s.call("setReal", [vrs["Kp_roll"]], [4.5]) == OK
+    assert s.fmu.getReal([vrs["Kp_roll"]]) == [4.5]
+    assert s.call("setReal", [vrs["Kp_roll"]], [-1.0]) == ERROR
+    assert s.logged("fmi2SetReal", "Kp_roll", "outside")
+    assert s.call("doStep", 0.0, 0.01) == OK
