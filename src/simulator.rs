@@ -66,13 +66,41 @@ pub enum SimError {
     Param(ParamError),
     /// A rotor speed command is not finite.
     Input(RotorSpeedError),
+    /// A step would need more internal steps or samples than one call may take.
+    StepTooLong {
+        /// The step (s).
+        h: f64,
+        /// Internal steps and controller samples it would need.
+        work: f64,
+    },
+    /// At this time the controller period is below the resolution of f64 time.
+    TimeResolution {
+        /// The time (s).
+        time: f64,
+    },
+    /// A quaternion of zero norm was given as a state.
+    ZeroQuaternion,
 }
+
+/// Largest number of RK4 sub-steps plus controller samples one step may take
+/// (about ten seconds of CPU): a longer step is refused rather than left to
+/// run for hours.
+pub const MAX_WORK_PER_STEP: f64 = 1e8;
 
 impl fmt::Display for SimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Param(e) => e.fmt(f),
             Self::Input(e) => e.fmt(f),
+            Self::StepTooLong { h, work } => write!(
+                f,
+                "a step of {h} s would take {work:.3e} internal steps and samples, more than the {MAX_WORK_PER_STEP:e} \
+                 one call may take: use shorter communication steps"
+            ),
+            Self::TimeResolution { time } => {
+                write!(f, "at time {time} s the control_period is below the resolution of the time")
+            }
+            Self::ZeroQuaternion => write!(f, "the attitude quaternion (q0, q1, q2, q3) has zero norm"),
         }
     }
 }
@@ -192,6 +220,15 @@ impl Simulator {
     /// the trajectory does not depend on how the caller splits time into steps.
     pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
         let end = time + h;
+        let period = self.params.control_period;
+        let samples = if self.is_controlled() { h / period } else { 0.0 };
+        let work = h / self.params.max_step + samples;
+        if work.is_nan() || work > MAX_WORK_PER_STEP {
+            return Err(SimError::StepTooLong { h, work });
+        }
+        if self.is_controlled() && (end + period) - end <= 0.5 * period {
+            return Err(SimError::TimeResolution { time: end });
+        }
         if !self.is_controlled() && self.input_slopes.motor_speeds == [0.0; ROTOR_COUNT] {
             self.plant
                 .set_rotor_speeds(&self.inputs.motor_speeds)

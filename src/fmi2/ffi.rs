@@ -189,7 +189,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Err(e) => return fail(e.message),
         }
         let instance = Box::new(Inst::new(interface, logger));
-        instance.log_event(Call::Reset, "instantiated");
+        instance.logger.log_in(
+            Category::Events,
+            fmi2OK,
+            &format!("fmi2Instantiate: instantiated {name}"),
+        );
         Some(instance)
     }));
     match built {

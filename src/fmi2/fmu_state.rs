@@ -91,12 +91,12 @@ impl<M> FmuState<M> {
 
     /// Checks the FMI-level values of a decoded snapshot.
     fn check(&self) -> Result<(), String> {
-        let cs_only = matches!(
-            self.state,
-            State::StepComplete | State::StepFailed | State::StepCanceled
-        );
+        let cs_only = self.state == State::StepComplete;
         let me_only = matches!(self.state, State::EventMode | State::ContinuousTimeMode);
-        if self.state == State::Fatal
+        // Steps never end in Discard and are never asynchronous, so no
+        // instance is ever saved in StepFailed or StepCanceled.
+        let never = matches!(self.state, State::Fatal | State::StepFailed | State::StepCanceled);
+        if never
             || (cs_only && self.interface != Interface::CoSimulation)
             || (me_only && self.interface != Interface::ModelExchange)
         {
@@ -345,15 +345,8 @@ impl SerializableModel for Simulator {
         if !time.is_finite() {
             return Err(format!("time {time} is not finite"));
         }
-        // Finite, as fmi2SetContinuousStates guarantees (not necessarily unit:
-        // a Model Exchange importer owns the quaternion between events).
-        let state = self.state();
-        if !state.is_finite() {
-            return Err(format!(
-                "the rigid-body state {:?} is not finite",
-                state.to_array()
-            ));
-        }
+        // The rigid-body state is not checked: a state the FMU wrote must load
+        // again, even one whose motion overflowed; the checksum guards the bytes.
         let plant = self.plant();
         plant
             .airframe()

@@ -193,6 +193,9 @@ impl<M: FmuModel> Instance<M> {
             (Causality::Local, _) => Some("computed by the model".to_string()),
             (Causality::Input, _) => None,
             (Causality::Parameter, State::Instantiated | State::InitializationMode) => None,
+            (Causality::Parameter, State::ContinuousTimeMode) => {
+                Some("a parameter, which cannot change in state ContinuousTimeMode".to_string())
+            }
             (Causality::Parameter, _) if v.variability == Variability::Tunable => None,
             (Causality::Parameter, state) => Some(format!(
                 "a fixed parameter, which cannot change in state {}",
@@ -256,7 +259,9 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2DoStep.
     pub fn do_step(&mut self, current: f64, h: f64) -> CallResult {
         let time = self.model.time();
-        if !current.is_finite() || (current - time).abs() > TIME_TOLERANCE * (time.abs() + h.abs()).max(1.0) {
+        // Relative to the time only: a tolerance growing with h would let a
+        // large step start anywhere.
+        if !current.is_finite() || (current - time).abs() > TIME_TOLERANCE * time.abs().max(1.0) {
             return Err(error(format!(
                 "currentCommunicationPoint = {current} does not match the FMU's time {time}"
             )));
@@ -267,7 +272,7 @@ impl<M: FmuModel> Instance<M> {
             )));
         }
         if let Some(stop) = self.stop_time {
-            if current + h > stop + TIME_TOLERANCE * (stop.abs() + h).max(1.0) {
+            if current + h > stop + TIME_TOLERANCE * stop.abs().max(h).max(1.0) {
                 return Err(error(format!(
                     "step to {} would pass stopTime = {stop}",
                     current + h

@@ -84,7 +84,7 @@ impl<M: FmuModel> Instance<M> {
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             return Err(error(format!("state {} = {} is not finite", i, x[i])));
         }
-        self.model.set_continuous_states(x);
+        self.model.set_continuous_states(x).map_err(error)?;
         Ok(fmi2OK)
     }
 

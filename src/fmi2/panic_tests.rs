@@ -34,7 +34,9 @@ impl FmuModel for Panicking {
     const LINEARIZED_OUTPUT_COUNT: usize = 0;
     fn set_time(&mut self, _: f64) {}
     fn continuous_states(&self, _: &mut [f64]) {}
-    fn set_continuous_states(&mut self, _: &[f64]) {}
+    fn set_continuous_states(&mut self, _: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
     fn derivatives(&mut self, _: &mut [f64]) {}
     fn nominals(&self, _: &mut [f64]) {}
     fn event_indicators(&mut self, _: &mut [f64]) {}

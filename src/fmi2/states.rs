@@ -229,7 +229,16 @@ impl Call {
                 Terminated,
                 Error,
             ]),
-            Self::GetContinuousStates | Self::GetNominalsOfContinuousStates => mask(&[
+            // Nominals may be asked for before initialization (FMI 2.0, 3.2.3).
+            Self::GetNominalsOfContinuousStates => mask(&[
+                Instantiated,
+                InitializationMode,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ]),
+            Self::GetContinuousStates => mask(&[
                 InitializationMode,
                 EventMode,
                 ContinuousTimeMode,

@@ -67,6 +67,10 @@ impl Airframe {
         if let Some(&(name, value)) = named.iter().find(|(_, v)| !v.is_finite()) {
             return Err(NotFinite { name, value });
         }
+        // Products of a few parameters (C_T l, C_T w_max^2, ...) must stay finite.
+        if let Some(&(name, value)) = named.iter().find(|(_, v)| v.abs() > MAGNITUDE_MAX) {
+            return Err(TooLarge { name, value });
+        }
         let positive = |name: &'static str, value: f64| {
             if value > 0.0 {
                 Ok(())
@@ -113,6 +117,10 @@ impl Airframe {
     }
 }
 
+/// Largest admissible magnitude of any airframe parameter, far above any
+/// physical value, so that the products the model forms cannot overflow.
+pub const MAGNITUDE_MAX: f64 = 1e50;
+
 /// Default rotor speed limit (rad/s): 1.6 x the hover speed of the paper's airframe
 /// (g = 9.81), i.e. a thrust-to-weight ratio of 1.6^2 = 2.56, typical of a
 /// hexacopter of this class. 1.6 x 277.4 rad/s = 443.9 rad/s, rounded to 444 (4240 rpm).
@@ -145,6 +153,13 @@ pub enum ParamError {
         /// The rejected value.
         value: f64,
     },
+    /// The value's magnitude exceeds [`MAGNITUDE_MAX`].
+    TooLarge {
+        /// Parameter name as in the FMU interface.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
     /// The value must not be negative.
     Negative {
         /// Parameter name as in the FMU interface.
@@ -158,9 +173,10 @@ impl ParamError {
     /// Name of the offending parameter.
     pub fn name(&self) -> &'static str {
         match *self {
-            Self::NotFinite { name, .. } | Self::NotPositive { name, .. } | Self::Negative { name, .. } => {
-                name
-            }
+            Self::NotFinite { name, .. }
+            | Self::NotPositive { name, .. }
+            | Self::TooLarge { name, .. }
+            | Self::Negative { name, .. } => name,
         }
     }
 }
@@ -171,6 +187,12 @@ impl fmt::Display for ParamError {
             Self::NotFinite { name, value } => write!(f, "parameter {name} = {value} is not finite"),
             Self::NotPositive { name, value } => write!(f, "parameter {name} = {value} must be > 0"),
             Self::Negative { name, value } => write!(f, "parameter {name} = {value} must be >= 0"),
+            Self::TooLarge { name, value } => {
+                write!(
+                    f,
+                    "parameter {name} = {value} exceeds {MAGNITUDE_MAX:e} in magnitude"
+                )
+            }
         }
     }
 }

@@ -2,7 +2,7 @@
 //! 13 continuous states; the controller's samples are time events, and the
 //! ground's touchdown and lift-off are state events.
 
-use super::{Simulator, SAMPLE_TOLERANCE};
+use super::{SimError, Simulator, SAMPLE_TOLERANCE};
 use crate::model::{RigidBodyState, STATE_COUNT};
 
 /// Number of event indicators: one, for the ground contact.
@@ -32,9 +32,17 @@ impl Simulator {
         self.state().to_array()
     }
 
-    /// Sets the continuous states as the integrator computed them.
-    pub fn set_continuous_states(&mut self, x: &[f64; STATE_COUNT]) {
-        self.plant.set_state_unnormalized(RigidBodyState::from_array(x));
+    /// Sets the continuous states as the integrator computed them. A
+    /// quaternion of zero norm is no attitude and is refused.
+    pub fn set_continuous_states(&mut self, x: &[f64; STATE_COUNT]) -> Result<(), SimError> {
+        let state = RigidBodyState::from_array(x);
+        // Refused only when there is no direction: a huge one is normalized at the next event.
+        let norm = state.attitude.norm();
+        if norm.is_nan() || norm <= 1e-12 {
+            return Err(SimError::ZeroQuaternion);
+        }
+        self.plant.set_state_unnormalized(state);
+        Ok(())
     }
 
     /// Nominal values of the continuous states.
@@ -88,10 +96,19 @@ impl Simulator {
     /// renormalized.
     pub fn event_update(&mut self) -> EventUpdate {
         let mut states_changed = false;
-        if self.is_controlled() {
-            while self.next_sample_time() <= self.time + SAMPLE_TOLERANCE * self.params.control_period {
-                self.sample(0.0);
-            }
+        if self.is_controlled()
+            && self.next_sample_time() <= self.time + SAMPLE_TOLERANCE * self.params.control_period
+        {
+            // Normally exactly one sample is due. If the importer jumped over
+            // sample instants, the controller runs once, at the latest one.
+            let elapsed = ((self.time - self.start_time) / self.params.control_period).max(0.0);
+            let latest = (elapsed + SAMPLE_TOLERANCE).floor();
+            self.next_sample = self.next_sample.max(if latest < u64::MAX as f64 {
+                latest as u64
+            } else {
+                u64::MAX - 1
+            });
+            self.sample(0.0);
         }
         self.apply_motor_inputs();
         if self.params.ground_contact {
@@ -106,6 +123,9 @@ impl Simulator {
         let mut state = *self.state();
         let norm = state.attitude.norm();
         if norm != 1.0 {
+            // Scaled first, so that a norm that overflows still normalizes.
+            let largest = state.attitude.coords.amax();
+            state.attitude /= largest;
             state.normalize_attitude();
             self.plant.set_state_unnormalized(state);
             states_changed = true;

@@ -166,8 +166,9 @@ pub trait FmuModel: Clone + Default + 'static {
     /// Model Exchange: writes the continuous states into `x` (STATE_COUNT long).
     fn continuous_states(&self, x: &mut [f64]);
 
-    /// Model Exchange: takes the continuous states from `x` (STATE_COUNT long, finite).
-    fn set_continuous_states(&mut self, x: &[f64]);
+    /// Model Exchange: takes the continuous states from `x` (STATE_COUNT long,
+    /// finite); an error names a state the model cannot take.
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String>;
 
     /// Model Exchange: writes the states' time derivatives into `dx`.
     fn derivatives(&mut self, dx: &mut [f64]);

@@ -622,9 +622,9 @@ impl FmuModel for Simulator {
         x.copy_from_slice(&Simulator::continuous_states(self));
     }
 
-    fn set_continuous_states(&mut self, x: &[f64]) {
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
         let x: &[f64; STATE_COUNT] = x.try_into().expect("the boundary checks the length");
-        Simulator::set_continuous_states(self, x)
+        Simulator::set_continuous_states(self, x).map_err(|e| e.to_string())
     }
 
     fn derivatives(&mut self, dx: &mut [f64]) {
