@@ -36,6 +36,13 @@ macro_rules! per_motor {
     }};
 }
 
+/// A Real parameter stored at `params.$path`: `param!(name, vr, unit, description, path)`.
+macro_rules! param {
+    ($name:literal, $vr:expr, $unit:literal, $desc:literal, $($path:tt)+) => {
+        V::parameter($name, $vr, $unit, $desc, |s| s.params.$($path)+, |s, x| s.params.$($path)+ = x)
+    };
+}
+
 /// A tunable controller gain: `gain!(name, vr, unit, description, field.path)`
 /// reads and writes `params.gains.field.path`.
 macro_rules! gain {
@@ -316,87 +323,71 @@ fn inputs() -> Vec<V> {
 
 fn airframe_parameters() -> Vec<V> {
     vec![
-        V::parameter(
-            "mass",
-            200,
-            "kg",
-            "Total mass m (Table 3)",
-            |s| s.params.airframe.mass,
-            |s, x| s.params.airframe.mass = x,
-        ),
-        V::parameter(
+        param!("mass", 200, "kg", "Total mass m (Table 3)", airframe.mass),
+        param!(
             "g",
             201,
             "m/s2",
             "Gravitational acceleration (the paper's Table 3 prints 9.98)",
-            |s| s.params.airframe.g,
-            |s, x| s.params.airframe.g = x,
+            airframe.g
         ),
-        V::parameter(
+        param!(
             "arm_length",
             202,
             "m",
             "Arm length l, centre to rotor hub",
-            |s| s.params.airframe.arm_length,
-            |s, x| s.params.airframe.arm_length = x,
+            airframe.arm_length
         ),
-        V::parameter(
+        param!(
             "C_T",
             203,
             "N.s2/rad2",
             "Thrust coefficient, T_i = C_T w_i^2",
-            |s| s.params.airframe.c_t,
-            |s, x| s.params.airframe.c_t = x,
+            airframe.c_t
         )
         .display("N/rpm2"),
-        V::parameter(
+        param!(
             "C_tau",
             204,
             "N.m.s2/rad2",
             "Rotor drag torque coefficient, tau_i = C_tau w_i^2",
-            |s| s.params.airframe.c_tau,
-            |s, x| s.params.airframe.c_tau = x,
+            airframe.c_tau
         )
         .display("N.m/rpm2"),
-        V::parameter(
+        param!(
             "Jxx",
             205,
             "kg.m2",
             "Moment of inertia about body x",
-            |s| s.params.airframe.inertia[0],
-            |s, x| s.params.airframe.inertia[0] = x,
+            airframe.inertia[0]
         ),
-        V::parameter(
+        param!(
             "Jyy",
             206,
             "kg.m2",
             "Moment of inertia about body y",
-            |s| s.params.airframe.inertia[1],
-            |s, x| s.params.airframe.inertia[1] = x,
+            airframe.inertia[1]
         ),
-        V::parameter(
+        param!(
             "Jzz",
             207,
             "kg.m2",
             "Moment of inertia about body z",
-            |s| s.params.airframe.inertia[2],
-            |s, x| s.params.airframe.inertia[2] = x,
+            airframe.inertia[2]
         ),
-        V::parameter(
+        param!(
             "J_r",
             208,
             "kg.m2",
             "Rotational inertia of one rotor with its propeller",
-            |s| s.params.airframe.rotor_inertia,
-            |s, x| s.params.airframe.rotor_inertia = x,
+            airframe.rotor_inertia
         ),
-        V::parameter(
+        param!(
             "motor_speed_max",
             209,
             "rad/s",
             "Rotor speed limit (default: thrust-to-weight 2.56)",
-            |s| s.params.airframe.motor_speed_max,
-            |s, x| s.params.airframe.motor_speed_max = x,
+            airframe.motor_speed_max
         )
         .display("rpm"),
     ]
@@ -404,64 +395,24 @@ fn airframe_parameters() -> Vec<V> {
 
 fn initial_pose_and_solver() -> Vec<V> {
     vec![
-        V::parameter(
-            "x0",
-            210,
-            "m",
-            "Initial position x",
-            |s| s.params.position0[0],
-            |s, x| s.params.position0[0] = x,
-        ),
-        V::parameter(
-            "y0",
-            211,
-            "m",
-            "Initial position y",
-            |s| s.params.position0[1],
-            |s, x| s.params.position0[1] = x,
-        ),
-        V::parameter(
+        param!("x0", 210, "m", "Initial position x", position0[0]),
+        param!("y0", 211, "m", "Initial position y", position0[1]),
+        param!(
             "z0",
             212,
             "m",
             "Initial altitude z (>= 0 with ground contact)",
-            |s| s.params.position0[2],
-            |s, x| s.params.position0[2] = x,
+            position0[2]
         ),
-        V::parameter(
-            "roll0",
-            213,
-            "rad",
-            "Initial roll angle",
-            |s| s.params.attitude0[0],
-            |s, x| s.params.attitude0[0] = x,
-        )
-        .display("deg"),
-        V::parameter(
-            "pitch0",
-            214,
-            "rad",
-            "Initial pitch angle",
-            |s| s.params.attitude0[1],
-            |s, x| s.params.attitude0[1] = x,
-        )
-        .display("deg"),
-        V::parameter(
-            "yaw0",
-            215,
-            "rad",
-            "Initial yaw angle",
-            |s| s.params.attitude0[2],
-            |s, x| s.params.attitude0[2] = x,
-        )
-        .display("deg"),
-        V::parameter(
+        param!("roll0", 213, "rad", "Initial roll angle", attitude0[0]).display("deg"),
+        param!("pitch0", 214, "rad", "Initial pitch angle", attitude0[1]).display("deg"),
+        param!("yaw0", 215, "rad", "Initial yaw angle", attitude0[2]).display("deg"),
+        param!(
             "integrator_max_step",
             216,
             "s",
             "Largest internal RK4 step; communication steps are split into sub-steps no longer than this",
-            |s| s.params.max_step,
-            |s, x| s.params.max_step = x,
+            max_step
         )
         .range(1e-6, 0.1)
         .display("ms"),
@@ -486,27 +437,17 @@ fn controller_parameters() -> Vec<V> {
             |s, m| s.params.control_mode = ControlMode::try_from(m).unwrap_or_default(),
         )
         .range(0.0, 2.0),
-        V::parameter("control_period", 217, "s", "Controller sample period", |s| s.params.control_period, |s, x| {
-            s.params.control_period = x
-        })
+        param!("control_period", 217, "s", "Controller sample period", control_period)
         .range(1e-5, 1.0)
         .display("ms"),
-        V::parameter("tilt_max", 218, "rad", "Largest tilt set point, hypot(roll_cmd, pitch_cmd)", |s| {
-            s.params.limits.tilt_max
-        }, |s, x| s.params.limits.tilt_max = x)
+        param!("tilt_max", 218, "rad", "Largest tilt set point, hypot(roll_cmd, pitch_cmd)", limits.tilt_max)
         .range(0.0, 1.4)
         .display("deg"),
-        V::parameter("vz_max", 219, "m/s", "Largest climb or sink rate set point of the altitude loop", |s| {
-            s.params.limits.vz_max
-        }, |s, x| s.params.limits.vz_max = x)
+        param!("vz_max", 219, "m/s", "Largest climb or sink rate set point of the altitude loop", limits.vz_max)
         .at_least(0.0),
-        V::parameter("v_xy_max", 220, "m/s", "Largest horizontal speed set point of the position loop", |s| {
-            s.params.limits.velocity_xy_max
-        }, |s, x| s.params.limits.velocity_xy_max = x)
+        param!("v_xy_max", 220, "m/s", "Largest horizontal speed set point of the position loop", limits.velocity_xy_max)
         .at_least(0.0),
-        V::parameter("az_max", 221, "m/s2", "Largest vertical acceleration command of the vz loop", |s| {
-            s.params.limits.accel_z_max
-        }, |s, x| s.params.limits.accel_z_max = x)
+        param!("az_max", 221, "m/s2", "Largest vertical acceleration command of the vz loop", limits.accel_z_max)
         .at_least(0.0),
         gain!("Kp_roll", 300, "N.m/rad", "Roll PID proportional gain (torque per rad)", roll.kp),
         gain!("Ki_roll", 301, "N.m/(rad.s)", "Roll PID integral gain", roll.ki),
