@@ -417,58 +417,20 @@ impl St {
     }
 }
 
-/// The 44 functions.
-#[derive(Clone, Copy, PartialEq, Eq, Debug, PartialOrd, Ord)]
-enum F {
-    GetTypesPlatform,
-    GetVersion,
-    SetDebugLogging,
-    Instantiate,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    EnterEventMode,
-    NewDiscreteStates,
-    EnterContinuousTimeMode,
-    CompletedIntegratorStep,
-    SetTime,
-    SetContinuousStates,
-    GetDerivatives,
-    GetEventIndicators,
-    GetContinuousStates,
-    GetNominalsOfContinuousStates,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
+/// Declares the 44 functions once: the enum `F` and the list `ALL`.
+macro_rules! functions {
+    ($($f:ident),* $(,)?) => {
+        /// The 44 functions.
+        #[derive(Clone, Copy, PartialEq, Eq, Debug, PartialOrd, Ord)]
+        enum F {
+            $($f),*
+        }
+
+        const ALL: [F; 44] = [$(F::$f),*];
+    };
 }
 
-use F::*;
-
-const ALL: [F; 44] = [
+functions!(
     GetTypesPlatform,
     GetVersion,
     SetDebugLogging,
@@ -513,7 +475,9 @@ const ALL: [F; 44] = [
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
-];
+);
+
+use F::*;
 
 impl F {
     fn name(self) -> String {

@@ -306,15 +306,24 @@ impl<M> Variable<M> {
         let access = Access::Real { get, set: Some(set) };
         Self {
             unit,
-            ..Self::new(
-                name,
-                value_reference,
-                Causality::Parameter,
-                Variability::Fixed,
-                description,
-                access,
-            )
+            ..Self::fixed_parameter(name, value_reference, description, access)
         }
+    }
+
+    fn fixed_parameter(
+        name: &'static str,
+        value_reference: u32,
+        description: &'static str,
+        access: Access<M>,
+    ) -> Self {
+        Self::new(
+            name,
+            value_reference,
+            Causality::Parameter,
+            Variability::Fixed,
+            description,
+            access,
+        )
     }
 
     /// A fixed Integer parameter.
@@ -325,14 +334,11 @@ impl<M> Variable<M> {
         get: fn(&M) -> i32,
         set: fn(&mut M, i32),
     ) -> Self {
-        let access = Access::Integer { get, set: Some(set) };
-        Self::new(
+        Self::fixed_parameter(
             name,
             value_reference,
-            Causality::Parameter,
-            Variability::Fixed,
             description,
-            access,
+            Access::Integer { get, set: Some(set) },
         )
     }
 
@@ -344,14 +350,11 @@ impl<M> Variable<M> {
         get: fn(&M) -> bool,
         set: fn(&mut M, bool),
     ) -> Self {
-        let access = Access::Boolean { get, set: Some(set) };
-        Self::new(
+        Self::fixed_parameter(
             name,
             value_reference,
-            Causality::Parameter,
-            Variability::Fixed,
             description,
-            access,
+            Access::Boolean { get, set: Some(set) },
         )
     }
 
