@@ -41,12 +41,15 @@ class Scenario:
                     signals.setdefault(name, []).append((float(row["time"]), current[name]))
         return signals
 
-    def input_signal(self):
+    def input_signal(self, constants=None):
         """The set points as fmpy's structured input array: steps are written as
-        two rows at the same time, which fmpy treats as a discontinuity."""
-        names = self.inputs
+        two rows at the same time, which fmpy treats as a discontinuity.
+        `constants` ({input: value}) adds the inputs the scenario does not
+        drive, held at those values, so that fmpy finds a signal for each."""
+        constants = {n: v for n, v in (constants or {}).items() if n not in self.inputs}
+        names = self.inputs + list(constants)
         times = sorted({float(r["time"]) for r in self.set_points} | {self.stop_time})
-        value = {n: 0.0 for n in names}
+        value = {n: 0.0 for n in self.inputs} | constants
         rows = []
         for t in times:
             before = tuple(value.values())
@@ -58,10 +61,17 @@ class Scenario:
             rows.append((t, *value.values()))
         return np.array(rows, dtype=[("time", np.float64)] + [(n, np.float64) for n in names])
 
-    def fmpy_arguments(self):
-        """Keyword arguments for fmpy.simulate_fmu."""
+    def fmpy_arguments(self, fmu=None):
+        """Keyword arguments for fmpy.simulate_fmu. Given the FMU, the input
+        signal also holds every input the scenario leaves alone, at its start
+        value (fmpy warns about each input it has no signal for)."""
+        constants = {}
+        if fmu is not None:
+            from fmpy import read_model_description
+            constants = {v.name: float(v.start) for v in read_model_description(fmu).modelVariables
+                         if v.causality == "input"}
         return dict(stop_time=self.stop_time, output_interval=self.output_interval,
-                    start_values=dict(self.parameters), input=self.input_signal())
+                    start_values=dict(self.parameters), input=self.input_signal(constants))
 
 
 def load(name_or_path):

@@ -28,7 +28,7 @@ def run(fmu, scenario):
     md = read_model_description(fmu)
     outputs = [v.name for v in md.modelVariables if v.causality == "output"] + scenario.inputs
     started = time.perf_counter()
-    result = simulate_fmu(fmu, output=outputs, **scenario.fmpy_arguments())
+    result = simulate_fmu(fmu, output=outputs, **scenario.fmpy_arguments(fmu))
     return result, time.perf_counter() - started
 
 

@@ -7,8 +7,12 @@
 //!   allocation, on top of `model`'s types only, no FMI.
 
 #![warn(missing_docs)]
+// The C boundary is the only place for unsafe code; everywhere else the
+// compiler refuses it.
+#![deny(unsafe_code)]
 
 pub mod control;
+#[allow(unsafe_code)]
 pub mod fmi2;
 pub mod model;
 pub mod simulator;

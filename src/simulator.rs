@@ -235,28 +235,35 @@ impl Simulator {
                 .map_err(SimError::Input)?;
             self.plant.advance(h);
         } else if !self.is_controlled() {
+            // The ramp is linear, so it is finite all through the step if it is
+            // at the end: checked before anything moves, so that a refused step
+            // leaves the plant and the time as they were.
+            if let Some((i, &value)) =
+                (self.inputs_at(h).motor_speeds.iter().enumerate()).find(|(_, w)| !w.is_finite())
+            {
+                return Err(SimError::Input(RotorSpeedError { motor: i + 1, value }));
+            }
             // Ramped rotor speeds: each RK4 sub-step holds the ramp's value at
             // its midpoint, second-order accurate like the ramp itself.
             let mut elapsed = 0.0;
-            let mut result = Ok(());
             for_each_substep(h, self.params.max_step, |sub| {
                 let speeds = self.inputs_at(elapsed + 0.5 * sub).motor_speeds;
-                result = result.and(self.plant.set_rotor_speeds(&speeds));
+                // Finite: between the checked ends of the ramp.
+                let _ = self.plant.set_rotor_speeds(&speeds);
                 self.plant.advance(sub);
                 elapsed += sub;
             });
-            result.map_err(SimError::Input)?;
         } else {
             let tolerance = SAMPLE_TOLERANCE * self.params.control_period;
             let mut t = time;
             // Samples due in [time, end): one due exactly at `end` runs at the
             // start of the next step, after the importer has set that step's inputs.
             while t < end - tolerance {
-                let sample_time = self.next_sample_time();
-                if sample_time <= t + tolerance {
+                if self.sample_due(t) {
                     self.sample(t - time);
                     continue;
                 }
+                let sample_time = self.next_sample_time();
                 let target = if sample_time < end - tolerance {
                     sample_time
                 } else {
@@ -274,6 +281,13 @@ impl Simulator {
     /// Time of the next controller sample (s).
     fn next_sample_time(&self) -> f64 {
         self.start_time + self.next_sample as f64 * self.params.control_period
+    }
+
+    /// Whether the next controller sample is due at time `t` (s): within a
+    /// relative [`SAMPLE_TOLERANCE`] of the period, so that communication points
+    /// that are sums of rounded steps neither miss a sample nor make a sliver.
+    fn sample_due(&self, t: f64) -> bool {
+        self.next_sample_time() <= t + SAMPLE_TOLERANCE * self.params.control_period
     }
 
     /// Whether the controller runs (modes 1 and 2).

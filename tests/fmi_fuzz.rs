@@ -1513,7 +1513,9 @@ impl Fuzz {
             self.insts[i].id
         ));
         let c = self.insts[i].c;
-        let status = fmi2SetupExperiment(c, tolerance_defined, tolerance, start, stop_defined, stop);
+        // SAFETY: `c` is a live instance of this driver.
+        let status =
+            unsafe { fmi2SetupExperiment(c, tolerance_defined, tolerance, start, stop_defined, stop) };
         let expect = illegal.unwrap_or_else(|| {
             if valid {
                 Expect::ok()
@@ -1534,20 +1536,23 @@ impl Fuzz {
         let illegal = self.gate(f, i);
         let c = self.insts[i].c;
         self.begin(format!("{}(i{})", f.name(), self.insts[i].id));
-        let status = match f {
-            EnterInitializationMode => fmi2EnterInitializationMode(c),
-            ExitInitializationMode => fmi2ExitInitializationMode(c),
-            Terminate => fmi2Terminate(c),
-            Reset => fmi2Reset(c),
-            CancelStep => fmi2CancelStep(c),
-            EnterEventMode => fmi2EnterEventMode(c),
-            EnterContinuousTimeMode => fmi2EnterContinuousTimeMode(c),
-            _ => unreachable!(),
+        // SAFETY: `c` is a live instance of this driver.
+        let status = unsafe {
+            match f {
+                EnterInitializationMode => fmi2EnterInitializationMode(c),
+                ExitInitializationMode => fmi2ExitInitializationMode(c),
+                Terminate => fmi2Terminate(c),
+                Reset => fmi2Reset(c),
+                CancelStep => fmi2CancelStep(c),
+                EnterEventMode => fmi2EnterEventMode(c),
+                EnterContinuousTimeMode => fmi2EnterContinuousTimeMode(c),
+                _ => unreachable!(),
+            }
         };
         let m = &self.insts[i].m;
         let expect = illegal.unwrap_or_else(|| match f {
-            // Default parameters: the paper's inertia (Izz > Ixx + Iyy) is a warning.
-            ExitInitializationMode if !m.dirty => Expect::only(fmi2Warning, "default parameters"),
+            // Default parameters: the paper's inertia (Izz > Ixx + Iyy) is only a note.
+            ExitInitializationMode if !m.dirty => Expect::only(fmi2OK, "default parameters"),
             ExitInitializationMode => Expect::any(
                 &[fmi2OK, fmi2Warning, fmi2Error],
                 "changed parameters may be invalid or implausible",
@@ -2571,7 +2576,8 @@ impl Fuzz {
         }
         let c = self.insts[i].c;
         self.begin(format!("fmi2SetTime(i{}, {t:e})", self.insts[i].id));
-        let status = fmi2SetTime(c, t);
+        // SAFETY: `c` is a live instance of this driver.
+        let status = unsafe { fmi2SetTime(c, t) };
         let expect = illegal.unwrap_or_else(|| {
             if t.is_finite() {
                 Expect::ok()
@@ -2916,7 +2922,8 @@ impl Fuzz {
             "fmi2DoStep(i{}, {current:e}, {h:e}, {no_set}) [time {t:e}, stop {:?}]",
             self.insts[i].id, m.stop
         ));
-        let status = fmi2DoStep(c, current, h, no_set);
+        // SAFETY: `c` is a live instance of this driver.
+        let status = unsafe { fmi2DoStep(c, current, h, no_set) };
         let expect = illegal.unwrap_or_else(|| {
             if !current_ok || !h_ok || stop_verdict == Some(false) {
                 Expect::error("wrong communication point, step size, or past stopTime")

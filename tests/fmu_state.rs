@@ -778,7 +778,8 @@ fn every_error_path_logs_the_function_and_the_cause() {
         fmu.assert_logged("fmi2DeSerializeFMUstate", cause);
     }
     // The instance is still usable after all that.
-    assert_eq!(fmi2DoStep(fmu.c, 0.5, 0.5, FMI2_TRUE), fmi2OK);
+    // SAFETY: `fmu.c` is the live instance of this test.
+    assert_eq!(unsafe { fmi2DoStep(fmu.c, 0.5, 0.5, FMI2_TRUE) }, fmi2OK);
     fmu.free_state(state);
 }
 

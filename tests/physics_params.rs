@@ -3,7 +3,7 @@
 mod common;
 
 use hexacopter::model::{
-    Airframe, Hexacopter, ParamError, ParamWarning, RigidBodyState, RotorSpeedError, ROTOR_COUNT,
+    Airframe, Hexacopter, ParamError, ParamWarning, RigidBodyState, RotorSpeedError, Severity, ROTOR_COUNT,
 };
 use nalgebra::Vector3;
 
@@ -90,6 +90,29 @@ fn negative_parameters_are_rejected_by_name() {
 }
 
 #[test]
+fn an_inertia_more_impossible_than_the_papers_is_a_warning() {
+    let with_jzz = |jzz| Airframe {
+        inertia: [0.14822, 0.053208, jzz],
+        ..Airframe::default()
+    };
+    // 0.30 / 0.201428 = 1.489 > the paper's 1.4516.
+    let warnings = with_jzz(0.30).validate().unwrap();
+    assert_eq!(warnings.len(), 1);
+    assert_eq!(warnings[0].severity(), Severity::Warning);
+    // A real body: no warning at all.
+    assert!(with_jzz(0.2).validate().unwrap().is_empty());
+    // A vehicle that cannot hover is always a warning.
+    let weak = Airframe {
+        motor_speed_max: 100.0,
+        ..Airframe::default()
+    };
+    let warnings = weak.validate().unwrap();
+    assert!(warnings
+        .iter()
+        .any(|w| matches!(w, ParamWarning::CannotHover { .. }) && w.severity() == Severity::Warning));
+}
+
+#[test]
 fn paper_airframe_warns_about_the_inertia_triangle_only() {
     // Table 3: Jzz = 0.29239 > Jxx + Jyy = 0.201428: impossible but kept.
     for a in [Airframe::paper_table3(), Airframe::default()] {
@@ -104,6 +127,8 @@ fn paper_airframe_warns_about_the_inertia_triangle_only() {
         );
         let (_, from_new) = Hexacopter::new(a, RigidBodyState::at_rest(Vector3::zeros())).unwrap();
         assert_eq!(from_new, warnings);
+        // The paper's own airframe is only worth a note.
+        assert_eq!(warnings[0].severity(), Severity::Note);
     }
     assert_eq!(Airframe::paper_table3().g, 9.98);
     assert_eq!(Airframe::default().g, 9.81);

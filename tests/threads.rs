@@ -183,18 +183,19 @@ impl Fmu {
     }
 
     fn start(&self, flight: &Flight) {
+        // SAFETY (every call on `self.c` below): a live instance owned by this thread.
         assert_eq!(
-            fmi2SetupExperiment(self.c, FMI2_FALSE, 0.0, 0.0, FMI2_TRUE, 20.0),
+            unsafe { fmi2SetupExperiment(self.c, FMI2_FALSE, 0.0, 0.0, FMI2_TRUE, 20.0) },
             fmi2OK
         );
-        assert_eq!(fmi2EnterInitializationMode(self.c), fmi2OK);
+        assert_eq!(unsafe { fmi2EnterInitializationMode(self.c) }, fmi2OK);
         // SAFETY: one reference, one value.
         let status = unsafe { fmi2SetInteger(self.c, &vr("control_mode"), 1, &flight.mode) };
         assert_eq!(status, fmi2OK);
         self.set_reals(flight.parameters);
         // The paper's inertia (Izz > Ixx + Iyy) makes this a warning.
         assert!(
-            fmi2ExitInitializationMode(self.c) <= fmi2Warning,
+            unsafe { fmi2ExitInitializationMode(self.c) } <= fmi2Warning,
             "{:?}",
             self.log.take()
         );
@@ -207,7 +208,8 @@ impl Fmu {
             let t = k as f64 * H;
             self.set_reals(&(flight.inputs)(t));
             assert_eq!(
-                fmi2DoStep(self.c, t, H, FMI2_TRUE),
+                // SAFETY: a live instance owned by this thread.
+                unsafe { fmi2DoStep(self.c, t, H, FMI2_TRUE) },
                 fmi2OK,
                 "{:?}",
                 self.log.take()
@@ -240,8 +242,8 @@ impl Fmu {
     /// Frees the instance and returns the record.
     fn finish(self, values: Vec<u64>) -> Record {
         let state = self.serialized_state();
-        assert_eq!(fmi2Terminate(self.c), fmi2OK);
         // SAFETY: a live instance, freed once; the Log is dropped after.
+        assert_eq!(unsafe { fmi2Terminate(self.c) }, fmi2OK);
         unsafe { fmi2FreeInstance(self.c) };
         let log = self
             .log

@@ -21,7 +21,7 @@
 //! let xml = to_xml(&md).unwrap();
 //! assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription"));
 //! ```
-
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 mod model;

@@ -27,12 +27,24 @@ fn error(message: impl Into<String>) -> Failure {
 
 /// Runs `body` on the instance behind `c` if `call` is legal in its state,
 /// logs a failure as "fmi2Xxx: reason", and turns a panic into fmi2Fatal.
-fn with_instance(c: fmi2Component, call: Call, body: impl FnOnce(&mut Inst) -> CallResult) -> fmi2Status {
+///
+/// # Safety
+/// As [`guard`].
+unsafe fn with_instance(
+    c: fmi2Component,
+    call: Call,
+    body: impl FnOnce(&mut Inst) -> CallResult,
+) -> fmi2Status {
     guard::<Model>(c, call, body)
 }
 
 /// [`with_instance`] for any model (the tests use one that panics).
-pub(crate) fn guard<M: FmuModel>(
+///
+/// # Safety
+/// `c` must be NULL or a component that fmi2Instantiate of this library
+/// returned for model `M` and that has not been freed, used by one thread at
+/// a time (the standard's contract for every function taking a component).
+pub(crate) unsafe fn guard<M: FmuModel>(
     c: fmi2Component,
     call: Call,
     body: impl FnOnce(&mut Instance<M>) -> CallResult,
@@ -43,13 +55,13 @@ pub(crate) fn guard<M: FmuModel>(
     }
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: a non-null component is one this library returned from
-        // fmi2Instantiate and has not freed (the standard's contract).
+        // fmi2Instantiate and has not freed (the caller's contract).
         let instance = unsafe { &mut *p };
         instance.check_state(call)?;
         body(instance)
     }));
     // SAFETY: as above; the closure's borrow has ended, also after a panic.
-    let instance = unsafe { &mut *p };
+    let instance = &mut *p;
     match outcome {
         Ok(Ok(status)) => status,
         Ok(Err(failure)) => {
@@ -253,8 +265,11 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 }
 
 /// fmi2SetupExperiment.
+///
+/// # Safety
+/// `c` must be NULL or a live component of this library (see the standard).
 #[no_mangle]
-pub extern "C" fn fmi2SetupExperiment(
+pub unsafe extern "C" fn fmi2SetupExperiment(
     c: fmi2Component,
     toleranceDefined: fmi2Boolean,
     tolerance: fmi2Real,
@@ -270,36 +285,50 @@ pub extern "C" fn fmi2SetupExperiment(
 }
 
 /// fmi2EnterInitializationMode.
+///
+/// # Safety
+/// `c` must be NULL or a live component of this library (see the standard).
 #[no_mangle]
-pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     with_instance(c, Call::EnterInitializationMode, |inst| {
         inst.enter_initialization_mode()
     })
 }
 
 /// fmi2ExitInitializationMode: invalid parameters are reported here.
+///
+/// # Safety
+/// `c` must be NULL or a live component of this library (see the standard).
 #[no_mangle]
-pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     with_instance(c, Call::ExitInitializationMode, |inst| {
         inst.exit_initialization_mode()
     })
 }
 
 /// fmi2Terminate.
+///
+/// # Safety
+/// `c` must be NULL or a live component of this library (see the standard).
 #[no_mangle]
-pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     with_instance(c, Call::Terminate, |inst| inst.terminate())
 }
 
 /// fmi2Reset.
+///
+/// # Safety
+/// `c` must be NULL or a live component of this library (see the standard).
 #[no_mangle]
-pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     with_instance(c, Call::Reset, |inst| inst.reset())
 }
 
 // ---------------------------------------------------------------- values
 
-fn get_values<T>(
+/// # Safety
+/// As [`guard`]; the arrays must be NULL or hold `nvr` elements.
+unsafe fn get_values<T>(
     c: fmi2Component,
     call: Call,
     base: BaseType,
@@ -307,13 +336,15 @@ fn get_values<T>(
     read: impl Fn(&Access<Model>, &Model) -> Option<T>,
 ) -> fmi2Status {
     with_instance(c, call, |inst| {
-        // SAFETY: the importer passes arrays of nvr elements (or NULL, refused).
+        // SAFETY: the caller passes arrays of nvr elements (or NULL, refused).
         let (vrs, values) = unsafe { (slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?) };
         inst.get(base, vrs, values, read)
     })
 }
 
-fn set_values<C: Copy, T: Copy + Into<f64> + std::fmt::Display>(
+/// # Safety
+/// As [`guard`]; the arrays must be NULL or hold `nvr` elements.
+unsafe fn set_values<C: Copy, T: Copy + Into<f64> + std::fmt::Display>(
     c: fmi2Component,
     call: Call,
     base: BaseType,
@@ -721,8 +752,11 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 // ---------------------------------------------------------------- co-simulation
 
 /// fmi2DoStep: synchronous; `currentCommunicationPoint` must be the FMU's time.
+///
+/// # Safety
+/// `c` must be NULL or a live component of this library (see the standard).
 #[no_mangle]
-pub extern "C" fn fmi2DoStep(
+pub unsafe extern "C" fn fmi2DoStep(
     c: fmi2Component,
     currentCommunicationPoint: fmi2Real,
     communicationStepSize: fmi2Real,
@@ -734,8 +768,11 @@ pub extern "C" fn fmi2DoStep(
 }
 
 /// fmi2CancelStep: steps are never asynchronous, so there is nothing to cancel.
+///
+/// # Safety
+/// `c` must be NULL or a live component of this library (see the standard).
 #[no_mangle]
-pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     with_instance(c, Call::CancelStep, |_| Ok(fmi2OK))
 }
 
@@ -837,8 +874,11 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 // ---------------------------------------------------------------- model exchange
 
 /// fmi2EnterEventMode.
+///
+/// # Safety
+/// `c` must be NULL or a live component of this library (see the standard).
 #[no_mangle]
-pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
     with_instance(c, Call::EnterEventMode, |inst| inst.enter_event_mode())
 }
 
@@ -857,8 +897,11 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
 }
 
 /// fmi2EnterContinuousTimeMode.
+///
+/// # Safety
+/// `c` must be NULL or a live component of this library (see the standard).
 #[no_mangle]
-pub extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
     with_instance(c, Call::EnterContinuousTimeMode, |inst| {
         inst.enter_continuous_time_mode()
     })
@@ -883,8 +926,11 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 }
 
 /// fmi2SetTime.
+///
+/// # Safety
+/// `c` must be NULL or a live component of this library (see the standard).
 #[no_mangle]
-pub extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
     with_instance(c, Call::SetTime, |inst| inst.set_time(time))
 }
 

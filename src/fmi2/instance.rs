@@ -118,19 +118,26 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2ExitInitializationMode: builds the model from the parameters and
     /// reports invalid ones (error) and implausible ones (warning).
     pub fn exit_initialization_mode(&mut self) -> CallResult {
-        let warnings = self.model.initialize(self.start_time).map_err(error)?;
+        let notices = self.model.initialize(self.start_time).map_err(error)?;
         self.parameters_changed = false;
         self.state = match self.interface {
             Interface::CoSimulation => State::StepComplete,
             Interface::ModelExchange => State::EventMode,
         };
-        for w in &warnings {
-            self.logger.log(
-                fmi2Warning,
-                &format!("{}: {w}", Call::ExitInitializationMode.name()),
-            );
+        let call = Call::ExitInitializationMode.name();
+        for notice in &notices {
+            let message = format!("{call}: {}", notice.message);
+            if notice.warning {
+                self.logger.log(fmi2Warning, &message);
+            } else {
+                self.logger.log_in(Category::Events, fmi2OK, &message);
+            }
         }
-        Ok(if warnings.is_empty() { fmi2OK } else { fmi2Warning })
+        Ok(if notices.iter().any(|n| n.warning) {
+            fmi2Warning
+        } else {
+            fmi2OK
+        })
     }
 
     /// fmi2Terminate.

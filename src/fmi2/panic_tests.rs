@@ -19,7 +19,7 @@ impl FmuModel for Panicking {
     fn variables() -> Vec<Variable<Self>> {
         Vec::new()
     }
-    fn initialize(&mut self, _: f64) -> Result<Vec<String>, String> {
+    fn initialize(&mut self, _: f64) -> Result<Vec<crate::variables::Notice>, String> {
         Ok(Vec::new())
     }
     fn step(&mut self, _: f64, _: f64) -> Result<(), String> {
@@ -83,8 +83,10 @@ fn a_panic_becomes_fatal_and_is_logged() {
     instance.state = State::StepComplete;
     let c = &mut instance as *mut Instance<Panicking> as *mut c_void;
 
-    let status =
-        std::panic::catch_unwind(|| guard::<Panicking>(c, Call::DoStep, |inst| inst.do_step(0.0, 0.1)));
+    // SAFETY: `c` points to `instance`, alive for the whole test, used by this thread only.
+    let status = std::panic::catch_unwind(|| unsafe {
+        guard::<Panicking>(c, Call::DoStep, |inst| inst.do_step(0.0, 0.1))
+    });
     assert_eq!(status.ok(), Some(fmi2Fatal), "the panic must not escape");
     assert_eq!(instance.state, State::Fatal);
     assert_eq!(log.len(), 1);
@@ -98,7 +100,8 @@ fn a_panic_becomes_fatal_and_is_logged() {
     );
     // Nothing but freeing is allowed afterwards.
     assert_eq!(
-        guard::<Panicking>(c, Call::DoStep, |inst| inst.do_step(0.0, 0.1)),
+        // SAFETY: as above.
+        unsafe { guard::<Panicking>(c, Call::DoStep, |inst| inst.do_step(0.0, 0.1)) },
         fmi2Status::fmi2Error
     );
 }

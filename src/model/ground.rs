@@ -9,8 +9,9 @@
 //!   attitude unchanged (no tipping over is modelled).
 //! - It lifts off at the first sub-step whose thrust has an upward component
 //!   larger than the weight.
-//! - A free step that ends below z = 0 is a touchdown: z is set to 0 and the
-//!   velocity and body rates to zero (all impact energy is absorbed).
+//! - A free step that ends in contact (below z = 0, or at z = 0 moving down)
+//!   is a touchdown: z is set to 0 and the velocity and body rates to zero
+//!   (all impact energy is absorbed).
 
 use serde::{Deserialize, Serialize};
 
@@ -30,10 +31,26 @@ impl Default for Ground {
 }
 
 impl Ground {
-    /// True when the ground carries the vehicle through the coming step.
-    pub fn holds(&self, body: &MassProperties, loads: &BodyLoads, s: &RigidBodyState) -> bool {
+    /// Weight minus the upward component of the thrust (N): the ground can hold
+    /// the vehicle while this is >= 0. A continuous function of state and
+    /// rotor speeds, for an external integrator's event detection.
+    pub fn load(body: &MassProperties, loads: &BodyLoads, s: &RigidBodyState) -> f64 {
         let lift = body_z_in_earth(&s.attitude).z * loads.wrench.thrust;
-        self.enabled && s.position.z <= 0.0 && s.velocity.z <= 0.0 && lift <= body.mass * body.g
+        body.mass * body.g - lift
+    }
+
+    /// Whether the vehicle touches the ground: below z = 0, or at z = 0 and not
+    /// moving up. The one contact test of both interfaces: a Co-Simulation
+    /// sub-step and a Model Exchange event iteration take the same decision.
+    pub fn in_contact(&self, s: &RigidBodyState) -> bool {
+        let z = s.position.z;
+        self.enabled && (z < 0.0 || (z <= 0.0 && s.velocity.z <= 0.0))
+    }
+
+    /// True when the ground carries the vehicle through the coming step: in
+    /// contact, and the thrust does not lift the weight.
+    pub fn holds(&self, body: &MassProperties, loads: &BodyLoads, s: &RigidBodyState) -> bool {
+        self.in_contact(s) && Self::load(body, loads, s) >= 0.0
     }
 
     /// Puts a vehicle that is on or below the ground at rest on it.
@@ -43,10 +60,13 @@ impl Ground {
         s.rates.fill(0.0);
     }
 
-    /// Applies a touchdown if the vehicle ended a free step below the ground.
-    pub fn resolve_penetration(&self, s: &mut RigidBodyState) {
-        if self.enabled && s.position.z < 0.0 {
+    /// A touchdown: a vehicle that ended a free step (or an integrator's
+    /// interval) in contact is put at rest. Returns whether it was.
+    pub fn touch_down(&self, s: &mut RigidBodyState) -> bool {
+        let contact = self.in_contact(s);
+        if contact {
             self.rest(s);
         }
+        contact
     }
 }

@@ -127,7 +127,7 @@ impl Hexacopter {
             }
             *state = rk4_step(state, h, |s| derivative(body, loads, s));
             state.normalize_attitude();
-            ground.resolve_penetration(state);
+            ground.touch_down(state);
         });
     }
 
@@ -146,13 +146,13 @@ impl Hexacopter {
     /// the vehicle while this is >= 0. A continuous function of state and
     /// rotor speeds, for an external integrator's event detection.
     pub fn ground_load(&self) -> f64 {
-        let lift = super::rigid_body::body_z_in_earth(&self.state.attitude).z * self.loads.wrench.thrust;
-        self.body.mass * self.body.g - lift
+        Ground::load(&self.body, &self.loads, &self.state)
     }
 
-    /// Puts the vehicle at rest on the ground (a touchdown).
-    pub fn rest_on_ground(&mut self) {
-        self.ground.rest(&mut self.state);
+    /// A touchdown if the vehicle is in contact with the ground (see
+    /// [`Ground::touch_down`]); returns whether it was.
+    pub fn touch_down(&mut self) -> bool {
+        self.ground.touch_down(&mut self.state)
     }
 
     /// Replaces the state exactly as given, for an external integrator that

@@ -13,6 +13,6 @@ pub use euler::EulerAngles;
 pub use ground::Ground;
 pub use hexacopter::{Hexacopter, RotorSpeedError, DEFAULT_MAX_STEP};
 pub use jacobian::FreeFlight;
-pub use params::{Airframe, ParamError, ParamWarning, DEFAULT_MOTOR_SPEED_MAX};
+pub use params::{Airframe, ParamError, ParamWarning, Severity, DEFAULT_MOTOR_SPEED_MAX};
 pub use rigid_body::{RigidBodyState, STATE_COUNT};
 pub use rotors::{Allocation, Rotor, Wrench, HEXA_X, ROTOR_COUNT};

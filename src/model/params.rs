@@ -221,6 +221,36 @@ pub enum ParamWarning {
     },
 }
 
+/// How loudly a [`ParamWarning`] should be reported.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Severity {
+    /// Worth a note for who looks (the paper's own airframe): not a problem
+    /// that should stop a strict importer.
+    Note,
+    /// Probably a mistake in the parameters.
+    Warning,
+}
+
+impl ParamWarning {
+    /// The paper's Table 3 is physically impossible (Jzz = 1.45 (Jxx + Jyy))
+    /// yet it is the airframe the paper flies and this model's default, so an
+    /// inertia no more impossible than that is a [`Severity::Note`]; a larger
+    /// excess, and a vehicle that cannot hover, are warnings.
+    pub fn severity(&self) -> Severity {
+        match *self {
+            Self::InertiaTriangle {
+                value, sum_of_others, ..
+            } if value <= PAPER_INERTIA_EXCESS * sum_of_others => Severity::Note,
+            _ => Severity::Warning,
+        }
+    }
+}
+
+/// Largest principal moment over the sum of the other two in the paper's
+/// Table 3, 0.29239 / (0.14822 + 0.053208) = 1.4516, with room for the
+/// rounding of a user who types the table's numbers in another order.
+const PAPER_INERTIA_EXCESS: f64 = 1.4516;
+
 impl fmt::Display for ParamWarning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {

@@ -44,9 +44,21 @@ impl RigidBodyState {
         }
     }
 
-    /// Rescales the quaternion to unit norm (it drifts by the integrator's error).
+    /// Rescales the quaternion to unit norm (it drifts by the integrator's
+    /// error, and an external integrator may hand over any length). A norm that
+    /// overflows or underflows is handled by scaling by the largest component
+    /// first; the usual case is one division. A zero quaternion stays zero.
     pub fn normalize_attitude(&mut self) {
-        self.attitude /= self.attitude.norm();
+        let norm = self.attitude.norm();
+        if norm.is_normal() && norm.is_finite() {
+            self.attitude /= norm;
+        } else {
+            let largest = self.attitude.coords.amax();
+            if largest > 0.0 && largest.is_finite() {
+                self.attitude /= largest;
+                self.attitude /= self.attitude.norm();
+            }
+        }
     }
 
     /// True when every component is finite.

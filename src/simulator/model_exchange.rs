@@ -96,9 +96,7 @@ impl Simulator {
     /// renormalized.
     pub fn event_update(&mut self) -> EventUpdate {
         let mut states_changed = false;
-        if self.is_controlled()
-            && self.next_sample_time() <= self.time + SAMPLE_TOLERANCE * self.params.control_period
-        {
+        if self.is_controlled() && self.sample_due(self.time) {
             // Normally exactly one sample is due. If the importer jumped over
             // sample instants, the controller runs once, at the latest one.
             let elapsed = ((self.time - self.start_time) / self.params.control_period).max(0.0);
@@ -112,20 +110,12 @@ impl Simulator {
         }
         self.apply_motor_inputs();
         if self.params.ground_contact {
-            let s = self.state();
-            if !self.on_ground && s.position.z <= 0.0 && s.velocity.z <= 0.0 {
-                // Touchdown: the impact is perfectly inelastic, as in Co-Simulation.
-                self.plant.rest_on_ground();
-                states_changed = true;
-            }
+            // Touchdown: the impact is perfectly inelastic, as in Co-Simulation.
+            states_changed |= !self.on_ground && self.plant.touch_down();
             self.on_ground = self.plant.is_held_by_ground();
         }
         let mut state = *self.state();
-        let norm = state.attitude.norm();
-        if norm != 1.0 {
-            // Scaled first, so that a norm that overflows still normalizes.
-            let largest = state.attitude.coords.amax();
-            state.attitude /= largest;
+        if state.attitude.norm() != 1.0 {
             state.normalize_attitude();
             self.plant.set_state_unnormalized(state);
             states_changed = true;

@@ -138,6 +138,16 @@ impl<M> Variable<M> {
     }
 }
 
+/// Something initialization reports about parameters it accepted.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Notice {
+    /// A warning (the call returns fmi2Warning); otherwise a note, logged at
+    /// fmi2OK in logEvents, for who asks for debug messages.
+    pub warning: bool,
+    /// What it is about, naming the parameter.
+    pub message: String,
+}
+
 /// What the FMI boundary needs from a model: its variable table and its life cycle.
 /// Nothing here is FMI-typed; the boundary is generic over it.
 pub trait FmuModel: Clone + Default + 'static {
@@ -145,8 +155,9 @@ pub trait FmuModel: Clone + Default + 'static {
     fn variables() -> Vec<Variable<Self>>;
 
     /// Prepares the model from its parameters for a run starting at `start_time` (s).
-    /// Returns warnings to log, or an error naming the offending parameter.
-    fn initialize(&mut self, start_time: f64) -> Result<Vec<String>, String>;
+    /// Returns what to report about the accepted parameters, or an error
+    /// naming the offending parameter.
+    fn initialize(&mut self, start_time: f64) -> Result<Vec<Notice>, String>;
 
     /// Advances from `time` by `h` (s). An error names the cause.
     fn step(&mut self, time: f64, h: f64) -> Result<(), String>;

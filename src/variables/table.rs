@@ -1,9 +1,9 @@
 //! The hexacopter's variable table (names fixed by docs/interface.md).
 
 use super::Slot;
-use super::{FmuModel, Variable};
+use super::{FmuModel, Notice, Variable};
 use crate::control::ControlMode;
-use crate::model::{ROTOR_COUNT, STATE_COUNT};
+use crate::model::{Severity, ROTOR_COUNT, STATE_COUNT};
 use crate::simulator::{Simulator, EVENT_INDICATOR_COUNT, LINEARIZED_OUTPUT_COUNT};
 
 /// The FMU's modelIdentifier: the name of its shared library.
@@ -538,10 +538,15 @@ impl FmuModel for Simulator {
         .collect()
     }
 
-    fn initialize(&mut self, start_time: f64) -> Result<Vec<String>, String> {
-        Simulator::initialize(self, start_time)
-            .map(|warnings| warnings.iter().map(ToString::to_string).collect())
-            .map_err(|e| e.to_string())
+    fn initialize(&mut self, start_time: f64) -> Result<Vec<Notice>, String> {
+        let warnings = Simulator::initialize(self, start_time).map_err(|e| e.to_string())?;
+        Ok(warnings
+            .iter()
+            .map(|w| Notice {
+                warning: w.severity() == Severity::Warning,
+                message: w.to_string(),
+            })
+            .collect())
     }
 
     fn step(&mut self, time: f64, h: f64) -> Result<(), String> {

@@ -1,6 +1,7 @@
 /* Loads the FMU's library with dlopen, as an importer does, and runs one
    instantiate -> initialize -> 1000 steps -> terminate -> free cycle (or as
-   many cycles as argv[3] says). Built against the official FMI 2.0 headers.
+   many cycles as argv[3] says), debug logging on in the first. Every call must
+   return fmi2OK. Built against the official FMI 2.0 headers.
    Usage: harness <library.so> <guid> [cycles] */
 #include <dlfcn.h>
 #include <stdarg.h>
@@ -26,7 +27,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 
 #define CHECK(call)                                                      \
   do { fmi2Status s_ = (call);                                           \
-       if (s_ > fmi2Warning) { fprintf(stderr, "%s -> %d\n", #call, s_); return 3; } } while (0)
+       if (s_ != fmi2OK) { fprintf(stderr, "%s -> %d\n", #call, s_); return 3; } } while (0)
 
 int main(int argc, char **argv) {
   if (argc < 3) return 1;
@@ -41,7 +42,8 @@ int main(int argc, char **argv) {
   const fmi2ValueReference z_ref = 3;
   double z = 0;
   for (int cycle = 0; cycle < cycles; cycle++) {
-    fmi2Component c = fmi2Instantiate("harness", fmi2CoSimulation, argv[2], "", &callbacks, fmi2False, fmi2False);
+    fmi2Component c = fmi2Instantiate("harness", fmi2CoSimulation, argv[2], "", &callbacks, fmi2False,
+                                     cycle == 0 ? fmi2True : fmi2False);
     if (!c) { fprintf(stderr, "instantiate failed\n"); return 4; }
     CHECK(fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2True, 1.0));
     CHECK(fmi2EnterInitializationMode(c));

@@ -54,8 +54,10 @@ def test_c_importer_runs(harness, unzipped, model_description, starts):
     a = 6 * starts["C_T"] * 300.0**2 / starts["mass"] - starts["g"]
     z = float(out.stdout.split("=")[1])
     assert z == pytest.approx(0.5 * a * 1.0**2, rel=1e-8)
-    # The implausible-inertia warning arrived through "%s" intact.
-    assert "Jzz" in out.stderr and "%" not in out.stderr
+    # With debug logging on, the note on the paper's inertia (logged at
+    # fmi2OK, category logEvents) arrived through "%s" intact.
+    assert "|0|logEvents] fmi2ExitInitializationMode: parameter Jzz" in out.stderr
+    assert "%" not in out.stderr
 
 
 @pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")

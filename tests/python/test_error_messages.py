@@ -314,14 +314,46 @@ def test_model_exchange_calls_on_a_co_simulation_instance(cs, function):
 
 # ---------------------------------------------------------------- common functions
 
-def test_set_debug_logging_null_category(make):
+@pytest.mark.parametrize("logging_on", [0, 1])
+def test_the_papers_inertia_is_a_note_not_a_warning(make, logging_on):
+    """The default airframe (the paper's, Jzz = 1.45 (Jxx + Jyy)) initializes
+    with fmi2OK; the note about it is a debug message of logEvents."""
+    s = make(logging_on=logging_on)
+    assert s("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == OK
+    assert s("fmi2EnterInitializationMode") == OK
+    assert s("fmi2ExitInitializationMode") == OK
+    notes = [(st, cat) for st, cat, text in s.messages if "Jzz" in text]
+    assert notes == ([(OK, "logEvents")] if logging_on else [])
+    assert not any(st > OK for st, _, _ in s.messages)
+
+
+@pytest.mark.parametrize("jzz, expected", [(0.2, None), (0.29239, None), (0.30, WARNING), (0.4, WARNING)])
+def test_only_an_inertia_beyond_the_papers_is_a_warning(make, vrs, jzz, expected):
+    """Jxx + Jyy = 0.201428: Jzz = 0.2 is a real body, 0.29239 the
+    paper's own (1.4516 times the sum), 0.30 and 0.4 beyond it."""
+    s = make(logging_on=1)
+    assert s("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == OK
+    assert s("fmi2EnterInitializationMode") == OK
+    assert s("fmi2SetReal", vrs_array([vrs["Jzz"]]), 1, reals([jzz])) == OK
+    status = s("fmi2ExitInitializationMode")
+    if expected is None:
+        assert status == OK
+        assert not any(st > OK for st, _, _ in s.messages)
+    else:
+        assert status == WARNING
+        assert s.logged("fmi2ExitInitializationMode", "Jzz", "physically impossible", status=WARNING)
+
+
+def test_set_debug_logging_null_category(make, vrs):
     s = make()
     names = (c_char_p * 2)(b"logStatusWarning", None)
     assert s("fmi2SetDebugLogging", 0, 2, names) == ERROR
     assert s.only_message() == "fmi2SetDebugLogging: category name is NULL"
-    # Nothing was switched: warnings are still logged.
+    # Nothing was switched: warnings are still logged (an inertia more
+    # impossible than the paper's is one).
     assert s("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == OK
     assert s("fmi2EnterInitializationMode") == OK
+    assert s("fmi2SetReal", vrs_array([vrs["Jzz"]]), 1, reals([0.4])) == OK
     assert s("fmi2ExitInitializationMode") == WARNING
     assert s.logged("fmi2ExitInitializationMode", "Jzz", status=WARNING)
 
@@ -600,7 +632,7 @@ def test_a_step_too_long_to_compute_is_refused(make, vrs, h):
     s = make()
     assert s("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == OK
     assert s("fmi2EnterInitializationMode") == OK
-    assert s("fmi2ExitInitializationMode") == WARNING
+    assert s("fmi2ExitInitializationMode") == OK
     assert s("fmi2DoStep", 0.0, h, 1) == ERROR
     assert s.logged("fmi2DoStep", "internal steps", "shorter communication steps")
 
@@ -610,7 +642,7 @@ def test_stop_time_check_survives_overflow(make):
     s = make()
     assert s("fmi2SetupExperiment", 0, 0.0, 1e308, 1, 1e308) == OK
     assert s("fmi2EnterInitializationMode") == OK
-    assert s("fmi2ExitInitializationMode") == WARNING
+    assert s("fmi2ExitInitializationMode") == OK
     assert s("fmi2DoStep", 1e308, 1e308, 1) == ERROR
     assert s.logged("fmi2DoStep", "stopTime")
 

@@ -110,10 +110,10 @@ def test_invalid_parameter_is_reported_at_initialization(slave_factory, vrs):
     s.fmu.setReal([vrs["mass"]], [-1.0])
     assert s.call("exitInitializationMode") == ERROR
     assert s.logged("fmi2ExitInitializationMode", "mass", "-1", "> 0")
-    # Correcting it lets initialization finish; the paper's inertia is a warning.
+    # Correcting it lets initialization finish; the paper's inertia is only a
+    # note (logged at fmi2OK in logEvents), not a warning.
     s.fmu.setReal([vrs["mass"]], [6.38])
-    assert s.call("exitInitializationMode") == WARNING
-    assert s.logged("Jzz", "physically impossible")
+    assert s.call("exitInitializationMode") == OK
     assert s.call("doStep", 0.0, 0.01) == OK
 
 

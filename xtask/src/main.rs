@@ -4,10 +4,13 @@
 //! - `test`: every test (Rust, then the FMU through fmpy, libcosimpy and C)
 //! - `bench`: the benchmarks and the C baseline
 
+#![forbid(unsafe_code)]
+
 mod documentation;
 mod fmu;
 mod header;
 mod python;
+mod system;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -69,6 +72,7 @@ fn simulate(scenario: Option<&str>) -> Result<(), String> {
 }
 
 fn test() -> Result<(), String> {
+    system::ensure(&[system::VALGRIND])?;
     run(cargo().args(["test", "--workspace"]))?;
     let fmu = fmu::build()?;
     let python = python::venv()?;
