@@ -3,7 +3,7 @@ through fmpy and fmi2GetDirectionalDerivative (exact, no finite differences).
 
     python scripts/linearize.py target/fmu/Hexacopter.fmu
 
-x: the 13 states (x, y, z, vx, vy, vz, q0..q3, p, q, r); u: the six rotor
+x: the 19 states (x, y, z, vx, vy, vz, q0..q3, p, q, r, motor_state[1..6]); u: the six rotor
 speed commands (rad/s). The FMU is a Model Exchange instance in control_mode 0,
 hovering at z = 10 m with every rotor at sqrt(m g / (6 C_T)).
 """

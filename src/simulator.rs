@@ -9,15 +9,19 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::DEFAULT_SAMPLE_PERIOD;
 use crate::control::{CascadedPid, ControlMode, ControlOutput, Gains, Limits, Measurement, Setpoints};
+mod clock;
 mod linearization;
 mod model_exchange;
 
-pub use linearization::{Tangents, LINEARIZED_OUTPUT_COUNT};
+use clock::SampleClock;
+pub use clock::SAMPLE_TOLERANCE;
+pub use linearization::{Tangents, LINEARIZED_INPUT_COUNT, LINEARIZED_OUTPUT_COUNT};
 pub use model_exchange::{EventUpdate, EVENT_INDICATOR_COUNT};
 
+use crate::model::rigid_body::rotation_matrix;
 use crate::model::{
-    integrator::for_each_substep, Airframe, EulerAngles, Hexacopter, ParamError, ParamWarning,
-    RigidBodyState, RotorSpeedError, DEFAULT_MAX_STEP, ROTOR_COUNT,
+    integrator::for_each_substep, Airframe, EulerAngles, Hexacopter, Imu, ImuParams, ImuReading, ParamError,
+    ParamWarning, RigidBodyState, RotorSpeedError, Surroundings, DEFAULT_MAX_STEP, ROTOR_COUNT,
 };
 
 /// Parameters, fixed at initialization unless noted.
@@ -29,6 +33,13 @@ pub struct Parameters {
     pub position0: [f64; 3],
     /// Initial attitude (roll0, pitch0, yaw0), ZYX Euler angles (rad).
     pub attitude0: [f64; 3],
+    /// Initial velocity (vx0, vy0, vz0) in the earth frame (m/s).
+    pub velocity0: [f64; 3],
+    /// Initial body rates (p, q, r) (rad/s).
+    pub rates0: [f64; 3],
+    /// Initial speed of every rotor (rad/s), with motor dynamics on (without
+    /// them the rotors are at their command from the first step).
+    pub motor_speed0: f64,
     /// Whether flat ground at z = 0 exists.
     pub ground_contact: bool,
     /// Largest internal RK4 step (s).
@@ -41,6 +52,11 @@ pub struct Parameters {
     pub limits: Limits,
     /// Controller sample period (s).
     pub control_period: f64,
+    /// Whether the internal controller knows the rotor health (perfect fault
+    /// detection) and allocates around a lost rotor.
+    pub fault_detection: bool,
+    /// The IMU.
+    pub imu: ImuParams,
 }
 
 impl Default for Parameters {
@@ -49,12 +65,17 @@ impl Default for Parameters {
             airframe: Airframe::default(),
             position0: [0.0; 3],
             attitude0: [0.0; 3],
+            velocity0: [0.0; 3],
+            rates0: [0.0; 3],
+            motor_speed0: 0.0,
             ground_contact: true,
             max_step: DEFAULT_MAX_STEP,
             control_mode: ControlMode::MotorSpeeds,
             gains: Gains::default(),
             limits: Limits::default(),
             control_period: DEFAULT_SAMPLE_PERIOD,
+            fault_detection: true,
+            imu: ImuParams::default(),
         }
     }
 }
@@ -111,11 +132,6 @@ impl From<ParamError> for SimError {
     }
 }
 
-/// Relative tolerance (of the sample period) within which a time counts as a
-/// sample instant, so that communication points that are sums of rounded steps
-/// neither miss a sample nor create a sliver segment.
-const SAMPLE_TOLERANCE: f64 = 1e-9;
-
 /// The simulated system of one instance.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Simulator {
@@ -127,13 +143,20 @@ pub struct Simulator {
     /// Time derivatives of the inputs (unit/s): within a step, each input
     /// follows inputs + slope (t - step start); zero holds them.
     pub input_slopes: Setpoints,
+    /// Current inputs acting on the plant: wind, external force and torque,
+    /// rotor health (the caller keeps them finite, the health in [0, 1]).
+    pub surroundings: Surroundings,
     plant: Hexacopter,
     controller: CascadedPid,
     /// What the controller decided at its last sample.
     control: ControlOutput,
-    start_time: f64,
-    /// Index of the next controller sample, due at start_time + k * control_period.
-    next_sample: u64,
+    /// The controller's instants (modes 1, 2).
+    controller_clock: SampleClock,
+    imu: Imu,
+    /// The IMU's instants, when it has a period of its own.
+    imu_clock: Option<SampleClock>,
+    /// Time of the IMU's last sample (s).
+    imu_time: f64,
     time: f64,
     /// Model Exchange: whether the ground holds the vehicle (switched at events).
     on_ground: bool,
@@ -147,11 +170,14 @@ impl Default for Simulator {
             params,
             inputs: Setpoints::default(),
             input_slopes: Setpoints::default(),
+            surroundings: Surroundings::default(),
             plant,
             controller,
             control: ControlOutput::default(),
-            start_time: 0.0,
-            next_sample: 0,
+            controller_clock: SampleClock::new(0.0, params.control_period),
+            imu: Imu::new(params.imu),
+            imu_clock: None,
+            imu_time: 0.0,
             time: 0.0,
             on_ground: false,
         }
@@ -161,11 +187,29 @@ impl Default for Simulator {
 type Built = ((Hexacopter, CascadedPid), Vec<ParamWarning>);
 
 fn build(params: &Parameters) -> Result<Built, ParamError> {
-    let pose = params.position0.iter().chain(&params.attitude0);
-    for (name, &value) in ["x0", "y0", "z0", "roll0", "pitch0", "yaw0"]
-        .into_iter()
-        .zip(pose)
-    {
+    let start = params
+        .position0
+        .iter()
+        .chain(&params.attitude0)
+        .chain(&params.velocity0)
+        .chain(&params.rates0)
+        .chain([&params.motor_speed0]);
+    let names = [
+        "x0",
+        "y0",
+        "z0",
+        "roll0",
+        "pitch0",
+        "yaw0",
+        "vx0",
+        "vy0",
+        "vz0",
+        "p_start",
+        "q_start",
+        "r_start",
+        "motor_speed0",
+    ];
+    for (name, &value) in names.into_iter().zip(start) {
         if !value.is_finite() {
             return Err(ParamError::NotFinite { name, value });
         }
@@ -177,24 +221,73 @@ fn build(params: &Parameters) -> Result<Built, ParamError> {
             value: params.position0[2],
         });
     }
-    if !(params.control_period.is_finite() && params.control_period > 0.0) {
-        return Err(ParamError::NotPositive {
-            name: "control_period",
-            value: params.control_period,
+    if params.motor_speed0 < 0.0 {
+        return Err(ParamError::Negative {
+            name: "motor_speed0",
+            value: params.motor_speed0,
         });
+    }
+    for (name, value) in [
+        ("control_period", params.control_period),
+        ("integrator_max_step", params.max_step),
+    ] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(ParamError::NotPositive { name, value });
+        }
+    }
+    check_imu(&params.imu)?;
+    let lag = params.airframe.motor_time_constant;
+    for (name, tau) in [
+        ("motor_time_constant_up", lag.up),
+        ("motor_time_constant_down", lag.down),
+    ] {
+        if tau > 0.0 && tau < params.max_step {
+            // RK4 on dw/dt = (c - w)/tau is unstable beyond h/tau = 2.8 and
+            // inaccurate well before.
+            return Err(ParamError::BelowStep {
+                name,
+                value: tau,
+                step: params.max_step,
+            });
+        }
     }
     let [roll, pitch, yaw] = params.attitude0;
     let state = RigidBodyState {
         attitude: EulerAngles { roll, pitch, yaw }.to_quaternion(),
+        velocity: Vector3::from(params.velocity0),
+        rates: Vector3::from(params.rates0),
         ..RigidBodyState::at_rest(Vector3::from(params.position0))
     };
     let (mut plant, warnings) = Hexacopter::new(params.airframe, state)?;
     plant.set_max_step(params.max_step)?;
     plant.ground.enabled = params.ground_contact;
+    let w0 = params.motor_speed0.min(params.airframe.motor_speed_max);
+    plant.set_rotor_states(&[w0; ROTOR_COUNT]);
     let mut controller =
         CascadedPid::with_allocation(&params.airframe, plant.allocation(), params.gains, params.limits);
     controller.set_mode(params.control_mode);
     Ok(((plant, controller), warnings))
+}
+
+fn check_imu(imu: &ImuParams) -> Result<(), ParamError> {
+    let named = [
+        ("imu_period", imu.period),
+        ("accel_noise_density", imu.accel.density),
+        ("gyro_noise_density", imu.gyro.density),
+        ("accel_bias_random_walk", imu.accel.bias_random_walk),
+        ("gyro_bias_random_walk", imu.gyro.bias_random_walk),
+        ("accel_turn_on_bias", imu.accel.turn_on_bias),
+        ("gyro_turn_on_bias", imu.gyro.turn_on_bias),
+    ];
+    for (name, value) in named {
+        if !value.is_finite() {
+            return Err(ParamError::NotFinite { name, value });
+        }
+        if value < 0.0 {
+            return Err(ParamError::Negative { name, value });
+        }
+    }
+    Ok(())
 }
 
 impl Simulator {
@@ -206,10 +299,21 @@ impl Simulator {
         self.plant = plant;
         self.controller = controller;
         self.control = ControlOutput::default();
-        self.start_time = start_time;
-        self.next_sample = 0;
+        self.controller_clock = SampleClock::new(start_time, self.params.control_period);
         self.time = start_time;
+        self.plant.set_surroundings(&self.surroundings);
         self.on_ground = self.params.ground_contact && self.plant.is_held_by_ground();
+        // The IMU reads once at the start; with a period of its own it then
+        // samples at start + k period, k >= 1.
+        let period = self.params.imu.period;
+        self.imu = Imu::new(self.params.imu);
+        self.imu_time = start_time;
+        self.imu.sample(&self.imu_truth(), period);
+        self.imu_clock = (period > 0.0).then(|| {
+            let mut clock = SampleClock::new(start_time, period);
+            clock.tick();
+            clock
+        });
         Ok(warnings)
     }
 
@@ -217,77 +321,93 @@ impl Simulator {
     /// (s). In mode 0 the rotor speed commands are held over the step; in
     /// modes 1 and 2 the controller runs at every sample instant in
     /// [time, time + h) and its rotor speeds are held until the next one, so
-    /// the trajectory does not depend on how the caller splits time into steps.
+    /// the trajectory does not depend on how the caller splits time into
+    /// steps. The IMU samples at its own instants in [time, time + h), or at
+    /// the end of the step when it has no period. A refused step changes nothing.
     pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
         let end = time + h;
-        let period = self.params.control_period;
-        let samples = if self.is_controlled() { h / period } else { 0.0 };
+        let controlled = self.is_controlled();
+        let clocks = [controlled.then_some(self.controller_clock), self.imu_clock];
+        let samples: f64 = clocks.iter().flatten().map(|c| c.count_in(h)).sum();
         let work = h / self.params.max_step + samples;
         if work.is_nan() || work > MAX_WORK_PER_STEP {
             return Err(SimError::StepTooLong { h, work });
         }
-        if self.is_controlled() && (end + period) - end <= 0.5 * period {
+        if clocks.iter().flatten().any(|c| c.is_unresolved_at(end)) {
             return Err(SimError::TimeResolution { time: end });
         }
-        if !self.is_controlled() && self.input_slopes.motor_speeds == [0.0; ROTOR_COUNT] {
+        let ramped = !controlled && self.input_slopes.motor_speeds != [0.0; ROTOR_COUNT];
+        if ramped {
+            // The ramp is linear, so it is finite all through the step if it is
+            // at the end: checked before anything moves.
+            let at_end = self.inputs_at(h).motor_speeds;
+            if let Some((i, &value)) = at_end.iter().enumerate().find(|(_, w)| !w.is_finite()) {
+                return Err(SimError::Input(RotorSpeedError { motor: i + 1, value }));
+            }
+        } else if !controlled {
             self.plant
                 .set_rotor_speeds(&self.inputs.motor_speeds)
                 .map_err(SimError::Input)?;
-            self.plant.advance(h);
-        } else if !self.is_controlled() {
-            // The ramp is linear, so it is finite all through the step if it is
-            // at the end: checked before anything moves, so that a refused step
-            // leaves the plant and the time as they were.
-            if let Some((i, &value)) =
-                (self.inputs_at(h).motor_speeds.iter().enumerate()).find(|(_, w)| !w.is_finite())
-            {
-                return Err(SimError::Input(RotorSpeedError { motor: i + 1, value }));
-            }
-            // Ramped rotor speeds: each RK4 sub-step holds the ramp's value at
-            // its midpoint, second-order accurate like the ramp itself.
-            let mut elapsed = 0.0;
-            for_each_substep(h, self.params.max_step, |sub| {
-                let speeds = self.inputs_at(elapsed + 0.5 * sub).motor_speeds;
-                // Finite: between the checked ends of the ramp.
-                let _ = self.plant.set_rotor_speeds(&speeds);
-                self.plant.advance(sub);
-                elapsed += sub;
-            });
-        } else {
-            let tolerance = SAMPLE_TOLERANCE * self.params.control_period;
-            let mut t = time;
-            // Samples due in [time, end): one due exactly at `end` runs at the
-            // start of the next step, after the importer has set that step's inputs.
-            while t < end - tolerance {
-                if self.sample_due(t) {
-                    self.sample(t - time);
-                    continue;
+        }
+        self.plant.set_surroundings(&self.surroundings);
+        match clocks
+            .iter()
+            .flatten()
+            .map(SampleClock::tolerance)
+            .reduce(f64::min)
+        {
+            None => self.advance(0.0, h),
+            Some(tolerance) => {
+                let mut t = time;
+                // Instants due in [time, end): one due exactly at `end` runs at
+                // the start of the next step, after the importer has set that
+                // step's inputs.
+                while t < end - tolerance {
+                    if controlled && self.controller_clock.is_due(t) {
+                        self.sample(t - time);
+                        continue;
+                    }
+                    if self.imu_clock.is_some_and(|c| c.is_due(t)) {
+                        self.sample_imu(t);
+                        continue;
+                    }
+                    let clocks = [controlled.then_some(self.controller_clock), self.imu_clock];
+                    let target = clocks
+                        .iter()
+                        .flatten()
+                        .map(|c| (c.next_time(), c.tolerance()))
+                        .filter(|&(next, tolerance)| next < end - tolerance)
+                        .map(|(next, _)| next)
+                        .fold(end, f64::min);
+                    self.advance(t - time, target - t);
+                    t = target;
                 }
-                let sample_time = self.next_sample_time();
-                let target = if sample_time < end - tolerance {
-                    sample_time
-                } else {
-                    end
-                };
-                self.plant.advance(target - t);
-                t = target;
             }
         }
         self.time = end;
+        if self.imu_clock.is_none() && !self.params.imu.is_ideal() {
+            self.sample_imu(end);
+        }
         self.on_ground = self.params.ground_contact && self.plant.is_held_by_ground();
         Ok(())
     }
 
-    /// Time of the next controller sample (s).
-    fn next_sample_time(&self) -> f64 {
-        self.start_time + self.next_sample as f64 * self.params.control_period
-    }
-
-    /// Whether the next controller sample is due at time `t` (s): within a
-    /// relative [`SAMPLE_TOLERANCE`] of the period, so that communication points
-    /// that are sums of rounded steps neither miss a sample nor make a sliver.
-    fn sample_due(&self, t: f64) -> bool {
-        self.next_sample_time() <= t + SAMPLE_TOLERANCE * self.params.control_period
+    /// Advances the plant by `h` (s) from `elapsed` (s) into the current step.
+    /// In mode 0 with ramped inputs each RK4 sub-step holds the ramp's value at
+    /// its midpoint, second-order accurate like the ramp itself.
+    fn advance(&mut self, elapsed: f64, h: f64) {
+        if self.is_controlled() || self.input_slopes.motor_speeds == [0.0; ROTOR_COUNT] {
+            self.plant.advance(h);
+            return;
+        }
+        let mut at = elapsed;
+        for_each_substep(h, self.params.max_step, |sub| {
+            let speeds = self.inputs_at(at + 0.5 * sub).motor_speeds;
+            // Finite: between the checked ends of the ramp.
+            let _ = self.plant.set_rotor_speeds(&speeds);
+            self.plant.advance(sub);
+            at += sub;
+        });
     }
 
     /// Whether the controller runs (modes 1 and 2).
@@ -313,6 +433,9 @@ impl Simulator {
     /// One controller sample at the current state, `elapsed` seconds into the
     /// current step (for ramped inputs).
     fn sample(&mut self, elapsed: f64) {
+        if self.params.fault_detection {
+            self.controller.set_rotor_health(&self.surroundings.health);
+        }
         let measurement = Measurement::from_state(self.plant.state());
         let setpoints = self.inputs_at(elapsed);
         self.control = self
@@ -320,7 +443,38 @@ impl Simulator {
             .update(&measurement, &setpoints, self.params.control_period);
         // The allocation never returns a non-finite speed.
         let _ = self.plant.set_rotor_speeds(&self.control.rotor_speeds);
-        self.next_sample += 1;
+        self.controller_clock.tick();
+    }
+
+    /// What an ideal IMU reads now: the specific force `Q^T (dv/dt - G)` and
+    /// the body rates; on the ground that holds the vehicle, dv/dt = 0.
+    fn imu_truth(&self) -> ImuReading {
+        let s = self.plant.state();
+        let g = self.params.airframe.g;
+        let held = self.plant.is_held_by_ground();
+        let acceleration = if held {
+            Vector3::zeros()
+        } else {
+            self.plant.state_derivative().velocity
+        };
+        ImuReading {
+            accel: rotation_matrix(&s.attitude).transpose() * (acceleration + Vector3::new(0.0, 0.0, g)),
+            gyro: s.rates,
+        }
+    }
+
+    /// One IMU sample at time `t` (s).
+    fn sample_imu(&mut self, t: f64) {
+        let truth = self.imu_truth();
+        let dt = match self.imu_clock {
+            Some(clock) => clock.period(),
+            None => t - self.imu_time,
+        };
+        self.imu.sample(&truth, dt);
+        self.imu_time = t;
+        if let Some(clock) = &mut self.imu_clock {
+            clock.tick();
+        }
     }
 
     /// Changes gains (tunable parameters) between samples.
@@ -353,5 +507,25 @@ impl Simulator {
     /// sample and in mode 0).
     pub fn control(&self) -> &ControlOutput {
         &self.control
+    }
+
+    /// The IMU's reading: its last sample, or, ideal and without a period of
+    /// its own, the true values now (nothing to draw, so nothing to store).
+    pub fn imu_reading(&self) -> ImuReading {
+        if self.imu_clock.is_none() && self.params.imu.is_ideal() {
+            self.imu_truth()
+        } else {
+            *self.imu.reading()
+        }
+    }
+
+    /// The IMU (its biases and noise state).
+    pub fn imu(&self) -> &Imu {
+        &self.imu
+    }
+
+    /// Speed of the air relative to the body, |v - wind| (m/s).
+    pub fn airspeed(&self) -> f64 {
+        (self.state().velocity - self.surroundings.wind).norm()
     }
 }

@@ -68,7 +68,7 @@ const COST_CAP: f64 = 2e4;
 /// Tail of the call sequence printed on failure (`FMI_FUZZ_TAIL` overrides).
 const TAIL: usize = 60;
 /// Number of continuous states and event indicators (Model Exchange).
-const NX: usize = 13;
+const NX: usize = 19;
 const NZ: usize = 1;
 /// Written into out-buffers before a call, to see what the FMU wrote.
 const SENTINEL: u64 = 0x7ff8_dead_beef_0001;
@@ -569,6 +569,8 @@ struct InitInfo {
     period: f64,
     /// RK4 sub-step (s).
     max_step: f64,
+    /// IMU sample period (s); 0: no clock of its own.
+    imu_period: f64,
 }
 
 impl InitInfo {
@@ -576,15 +578,31 @@ impl InitInfo {
         controlled: true,
         period: 1e-5,
         max_step: 1e-6,
+        imu_period: 1e-6,
     };
 
     /// Shortest time unit one call iterates over (s).
     fn unit(&self) -> f64 {
+        let mut unit = self.max_step;
         if self.controlled {
-            self.max_step.min(self.period)
-        } else {
-            self.max_step
+            unit = unit.min(self.period);
         }
+        if self.imu_period > 0.0 {
+            unit = unit.min(self.imu_period);
+        }
+        unit
+    }
+
+    /// Whether time events come (the controller's or the IMU's samples).
+    fn sampled(&self) -> bool {
+        self.controlled || self.imu_period > 0.0
+    }
+
+    /// Whether a step ending at `end` is refused because a sample period is
+    /// below the resolution of the time there.
+    fn unresolved_at(&self, end: f64) -> bool {
+        let unresolved = |period: f64| (end + period) - end <= 0.5 * period;
+        (self.controlled && unresolved(self.period)) || (self.imu_period > 0.0 && unresolved(self.imu_period))
     }
 }
 
@@ -1580,6 +1598,7 @@ impl Fuzz {
                     controlled: v[table.index_of("control_mode")] != 0.0,
                     period: v[table.index_of("control_period")],
                     max_step: v[table.index_of("integrator_max_step")],
+                    imu_period: v[table.index_of("imu_period")],
                 });
             }
             Terminate => m.st = St::Terminated,
@@ -2354,18 +2373,23 @@ impl Fuzz {
                         })
                         .collect();
                     match rng.below(10) {
-                        0 => {
-                            fits = false;
-                            table.vr(rng, Base::Real, false)
-                        }
-                        1 => {
-                            let k = rng.below(table.vars.len());
-                            let v = &table.vars[k];
-                            let slot = if known { v.known } else { v.unknown };
-                            if v.base != Base::Real || !slot {
-                                fits = false;
-                            }
-                            v.vr
+                        // Any reference, or that of any variable of any type:
+                        // it fits only if, as a Real, it is linearized.
+                        r @ (0 | 1) => {
+                            let vr = if r == 0 {
+                                table.vr(rng, Base::Real, false)
+                            } else {
+                                table.vars[rng.below(table.vars.len())].vr
+                            };
+                            let slot = table.find(Base::Real, vr).is_some_and(|k| {
+                                if known {
+                                    table.vars[k].known
+                                } else {
+                                    table.vars[k].unknown
+                                }
+                            });
+                            fits &= slot;
+                            vr
                         }
                         _ => table.vars[rng.pick(&candidates)].vr,
                     }
@@ -2440,8 +2464,8 @@ impl Fuzz {
         if illegal.is_none() && !self.strict {
             let m = &self.insts[i].m;
             let info = m.info();
-            let samples = if info.controlled {
-                (m.time - m.clock) / info.period
+            let samples = if info.sampled() {
+                (m.time - m.clock) / info.unit()
             } else {
                 0.0
             };
@@ -2503,11 +2527,15 @@ impl Fuzz {
             ));
         }
         if let Some(init) = m.init.filter(|_| !m.crafted) {
-            if (info.nextEventTimeDefined == FMI2_TRUE) != init.controlled {
+            if (info.nextEventTimeDefined == FMI2_TRUE) != init.sampled() {
                 self.fail(&format!(
                     "fmi2NewDiscreteStates: nextEventTimeDefined = {} in a {} run",
                     info.nextEventTimeDefined,
-                    if init.controlled { "controlled" } else { "mode 0" }
+                    if init.sampled() {
+                        "sampled"
+                    } else {
+                        "mode 0 run without IMU period"
+                    }
                 ));
             }
         }
@@ -2927,8 +2955,8 @@ impl Fuzz {
         let expect = illegal.unwrap_or_else(|| {
             if !current_ok || !h_ok || stop_verdict == Some(false) {
                 Expect::error("wrong communication point, step size, or past stopTime")
-            } else if info.controlled && (current + h + info.period) - (current + h) <= 0.5 * info.period {
-                // Refused: the controller's period is below the time's resolution there.
+            } else if info.unresolved_at(current + h) {
+                // Refused: a sample period is below the time's resolution there.
                 Expect::error("control_period below the resolution of the time")
             } else if m.slopes || stop_verdict.is_none() {
                 // A ramped input may overflow (the step fails, the instance

@@ -7,8 +7,10 @@
 mod common;
 
 use common::Lcg;
-use hexacopter::model::jacobian::{self, euler_jacobian, FreeFlight, OUTPUT_COUNT};
-use hexacopter::model::{Airframe, EulerAngles, Hexacopter, RigidBodyState, ROTOR_COUNT, STATE_COUNT};
+use hexacopter::model::jacobian::{self, euler_jacobian, FreeFlight, INPUT_COUNT, OUTPUT_COUNT};
+use hexacopter::model::{
+    Airframe, EulerAngles, Hexacopter, RigidBodyState, ROTOR_COUNT, STATE_COUNT, VEHICLE_STATE_COUNT,
+};
 use nalgebra::{DMatrix, Matrix4x3, Quaternion, SMatrix, Vector3};
 
 /// Random points per test.
@@ -433,12 +435,21 @@ fn plant_functions_use_the_plants_current_point() {
     let d_w: [f64; ROTOR_COUNT] = random_seed(&mut rng);
     assert_eq!(jacobian::state_jacobian(&plant), m.state_jacobian(x, u));
     assert_eq!(jacobian::input_jacobian(&plant), m.input_jacobian(x, u));
+    // The whole vehicle's linearization, on the paper's airframe (no motor
+    // dynamics, no drag, intact rotors), is the paper's along the same seed:
+    // the rotor states and the other inputs have zero seeds.
+    let mut d_vehicle = [0.0; VEHICLE_STATE_COUNT];
+    d_vehicle[..STATE_COUNT].copy_from_slice(&d_state);
+    let mut d_inputs = [0.0; INPUT_COUNT];
+    d_inputs[..ROTOR_COUNT].copy_from_slice(&d_w);
+    let vehicle = jacobian::directional_derivative(&plant, &d_vehicle, &d_inputs);
     assert_eq!(
-        jacobian::directional_derivative(&plant, &d_state, &d_w),
+        vehicle.derivatives[..STATE_COUNT],
         m.directional_derivative(x, u, &d_state, &d_w)
     );
+    assert_eq!(vehicle.derivatives[STATE_COUNT..], [0.0; ROTOR_COUNT]);
     assert_eq!(
-        jacobian::output_directional_derivative(&plant, &d_state, &d_w),
+        vehicle.outputs,
         m.output_directional_derivative(x, u, &d_state, &d_w)
     );
 }

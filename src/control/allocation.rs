@@ -78,7 +78,22 @@ impl ControlAllocator {
     /// which also covers a rank-deficient `A` (e.g. `C_tau = 0`, where `A A^T`
     /// is singular): the missing component is then never produced.
     pub fn new(allocation: &Allocation, speed_max: f64) -> Self {
-        let matrix = allocation.matrix;
+        Self::for_matrix(allocation.matrix, speed_max)
+    }
+
+    /// The allocator for rotors of health `eta_i` in [0, 1]: the matrix
+    /// `A diag(eta)`, whose column of a lost rotor is zero, so that the
+    /// minimum-norm solution never commands it and the priorities work with
+    /// the rotors that remain.
+    pub fn with_health(allocation: &Allocation, speed_max: f64, health: &[f64; ROTOR_COUNT]) -> Self {
+        let mut matrix = allocation.matrix;
+        for (i, &eta) in health.iter().enumerate() {
+            matrix.column_mut(i).scale_mut(eta);
+        }
+        Self::for_matrix(matrix, speed_max)
+    }
+
+    fn for_matrix(matrix: SMatrix<f64, 4, ROTOR_COUNT>, speed_max: f64) -> Self {
         let largest = matrix.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
         let pinv = matrix
             .pseudo_inverse(largest * 1e-12)

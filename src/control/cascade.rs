@@ -261,6 +261,12 @@ pub struct CascadedPid {
     attitude: AttitudeController,
     horizontal: HorizontalController,
     allocator: ControlAllocator,
+    /// The intact rotors' allocation and speed limit, for rebuilding the
+    /// allocator around a lost rotor.
+    allocation: Allocation,
+    speed_max: f64,
+    /// The rotor health the allocator is built for.
+    health: [f64; ROTOR_COUNT],
     mass: f64,
     g: f64,
 }
@@ -289,6 +295,9 @@ impl CascadedPid {
             attitude: AttitudeController::new(gains.roll, gains.pitch, gains.yaw, [0.0; 3]),
             horizontal: HorizontalController::new(gains.x, gains.y, gains.vx, gains.vy, 0.0, 0.0),
             allocator,
+            allocation: *allocation,
+            speed_max: airframe.motor_speed_max,
+            health: [1.0; ROTOR_COUNT],
             mass: airframe.mass,
             g: airframe.g,
         };
@@ -357,6 +366,25 @@ impl CascadedPid {
         self.attitude.roll.set_limits(-x, x);
         self.attitude.pitch.set_limits(-y, y);
         self.attitude.yaw.set_limits(-z, z);
+    }
+
+    /// Tells the controller the rotors' health eta_i in [0, 1] (perfect fault
+    /// detection). The allocation is rebuilt for the rotors as they are
+    /// (`A diag(eta)`) whenever the health changes, and the loops' limits with
+    /// it; its priorities (thrust, then roll and pitch, then yaw) then give up
+    /// yaw first when a rotor is lost (see [`super::allocation`]).
+    pub fn set_rotor_health(&mut self, health: &[f64; ROTOR_COUNT]) {
+        if *health == self.health {
+            return;
+        }
+        self.health = *health;
+        self.allocator = ControlAllocator::with_health(&self.allocation, self.speed_max, health);
+        self.set_limits(self.limits);
+    }
+
+    /// The rotor health the allocation is built for.
+    pub fn rotor_health(&self) -> &[f64; ROTOR_COUNT] {
+        &self.health
     }
 
     /// The allocation stage.

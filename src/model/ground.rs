@@ -15,7 +15,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::rigid_body::{body_z_in_earth, BodyLoads, MassProperties, RigidBodyState};
+use super::rigid_body::{body_z_in_earth, rotation_matrix, Loads, MassProperties, RigidBodyState};
 
 /// The ground model; `enabled = false` lets the vehicle fall through z = 0.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -31,12 +31,19 @@ impl Default for Ground {
 }
 
 impl Ground {
-    /// Weight minus the upward component of the thrust (N): the ground can hold
-    /// the vehicle while this is >= 0. A continuous function of state and
-    /// rotor speeds, for an external integrator's event detection.
-    pub fn load(body: &MassProperties, loads: &BodyLoads, s: &RigidBodyState) -> f64 {
-        let lift = body_z_in_earth(&s.attitude).z * loads.wrench.thrust;
-        body.mass * body.g - lift
+    /// Weight minus the upward component of every other force (N): the
+    /// thrust, and with `loads.extras` drag and the external force. The
+    /// ground can hold the vehicle while this is >= 0. A continuous function
+    /// of state and inputs, for an external integrator's event detection;
+    /// `loads` are those of the vehicle at rest where it is.
+    pub fn load(body: &MassProperties, loads: &Loads, s: &RigidBodyState) -> f64 {
+        let lift = body_z_in_earth(&s.attitude).z * loads.thrust;
+        let load = body.mass * body.g - lift;
+        if loads.extras {
+            load - (rotation_matrix(&s.attitude) * loads.force_body + loads.force_earth).z
+        } else {
+            load
+        }
     }
 
     /// Whether the vehicle touches the ground: below z = 0, or at z = 0 and not
@@ -48,9 +55,10 @@ impl Ground {
     }
 
     /// True when the ground carries the vehicle through the coming step: in
-    /// contact, and the thrust does not lift the weight.
-    pub fn holds(&self, body: &MassProperties, loads: &BodyLoads, s: &RigidBodyState) -> bool {
-        self.in_contact(s) && Self::load(body, loads, s) >= 0.0
+    /// contact, and the other forces do not lift the weight (`load`, see
+    /// [`Self::load`], is evaluated only in contact).
+    pub fn holds(&self, s: &RigidBodyState, load: impl FnOnce() -> f64) -> bool {
+        self.in_contact(s) && load() >= 0.0
     }
 
     /// Puts a vehicle that is on or below the ground at rest on it.

@@ -1,16 +1,17 @@
-//! The complete plant: airframe, rotors, rigid body, ground, integrator.
+//! The complete plant: the vehicle's ODE, its state and inputs, the ground and
+//! the integrator.
 
 use std::fmt;
 
-use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::euler::EulerAngles;
 use super::ground::Ground;
 use super::integrator::{for_each_substep, rk4_step};
 use super::params::{Airframe, ParamError, ParamWarning};
-use super::rigid_body::{derivative, BodyLoads, MassProperties, RigidBodyState};
+use super::rigid_body::{self, Loads, RigidBodyState};
 use super::rotors::{Allocation, Wrench, HEXA_X, ROTOR_COUNT};
+use super::vehicle::{Surroundings, Vehicle, VehicleState};
 
 /// Default largest internal RK4 step (s): 1 ms keeps the integration error of
 /// the paper's manoeuvres far below 1e-9 m (RK4's error scales with h^4) at
@@ -38,19 +39,23 @@ impl fmt::Display for RotorSpeedError {
 
 impl std::error::Error for RotorSpeedError {}
 
-/// The hexacopter plant of the paper, with no controller: rotor speeds in, motion out.
+/// The hexacopter plant, with no controller: rotor speed commands and
+/// surroundings in, motion out.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Hexacopter {
     airframe: Airframe,
-    body: MassProperties,
-    allocation: Allocation,
+    vehicle: Vehicle,
     /// Ground contact model.
     pub ground: Ground,
     /// Largest internal integration step (s).
     max_step: f64,
-    state: RigidBodyState,
-    rotor_speeds: [f64; ROTOR_COUNT],
-    loads: BodyLoads,
+    state: VehicleState,
+    /// Rotor speed commands after clamping (rad/s).
+    command: [f64; ROTOR_COUNT],
+    surroundings: Surroundings,
+    /// The loads while they do not depend on the state (no motor dynamics,
+    /// no drag): computed once per command, as the paper's zero-order hold.
+    held_loads: Loads,
 }
 
 impl Hexacopter {
@@ -59,20 +64,16 @@ impl Hexacopter {
         let warnings = airframe.validate()?;
         let plant = Self {
             airframe,
-            body: MassProperties {
-                mass: airframe.mass,
-                inertia: Vector3::from(airframe.inertia),
-                g: airframe.g,
-            },
-            allocation: Allocation::new(&HEXA_X, airframe.arm_length, airframe.c_t, airframe.c_tau),
+            vehicle: Vehicle::new(&airframe, &HEXA_X),
             ground: Ground::default(),
             max_step: DEFAULT_MAX_STEP,
-            state,
-            rotor_speeds: [0.0; ROTOR_COUNT],
-            loads: BodyLoads {
-                wrench: Wrench::default(),
-                rotor_momentum: 0.0,
+            state: VehicleState {
+                body: state,
+                rotors: [0.0; ROTOR_COUNT],
             },
+            command: [0.0; ROTOR_COUNT],
+            surroundings: Surroundings::default(),
+            held_loads: Loads::default(),
         };
         Ok((plant, warnings))
     }
@@ -97,68 +98,134 @@ impl Hexacopter {
 
     /// Commands the rotor speeds (rad/s), held until the next command. Each is
     /// clamped to [0, motor_speed_max]; a non-finite one rejects the whole
-    /// command and keeps the previous speeds.
+    /// command and keeps the previous one. Without motor dynamics the rotors
+    /// take the commanded speeds at once; with them, the speeds follow.
     pub fn set_rotor_speeds(&mut self, command: &[f64; ROTOR_COUNT]) -> Result<(), RotorSpeedError> {
+        self.set_rotor_commands(command)?;
+        if !self.vehicle.has_motor_dynamics() {
+            self.state.rotors = self.command;
+        }
+        Ok(())
+    }
+
+    /// [`Self::set_rotor_speeds`] without touching the rotor states, for an
+    /// external integrator that owns them (Model Exchange), where states may
+    /// change only at events: without motor dynamics the rotors run at the
+    /// command all the same, and the states are inert.
+    pub fn set_rotor_commands(&mut self, command: &[f64; ROTOR_COUNT]) -> Result<(), RotorSpeedError> {
         if let Some((i, &value)) = command.iter().enumerate().find(|(_, w)| !w.is_finite()) {
             return Err(RotorSpeedError { motor: i + 1, value });
         }
         let limit = self.airframe.motor_speed_max;
-        self.rotor_speeds = command.map(|w| w.clamp(0.0, limit));
-        self.loads = BodyLoads {
-            wrench: self.allocation.wrench(&self.rotor_speeds),
-            rotor_momentum: self.airframe.rotor_inertia * self.allocation.spin_sum(&self.rotor_speeds),
-        };
+        self.command = command.map(|w| w.clamp(0.0, limit));
+        self.update_held_loads();
         Ok(())
+    }
+
+    /// Sets wind, external force and torque and rotor health, held until the
+    /// next call. The caller checks them (finite, health in [0, 1]).
+    pub fn set_surroundings(&mut self, surroundings: &Surroundings) {
+        self.surroundings = *surroundings;
+        self.update_held_loads();
+    }
+
+    /// What acts on the vehicle from outside.
+    pub fn surroundings(&self) -> &Surroundings {
+        &self.surroundings
+    }
+
+    fn update_held_loads(&mut self) {
+        self.held_loads = self.loads_at(&self.state);
+    }
+
+    /// The loads at state `s` under the current command and surroundings.
+    fn loads_at(&self, s: &VehicleState) -> Loads {
+        let (w, w_rate) = self.vehicle.rotor_speeds_and_rates(&s.rotors, &self.command);
+        self.vehicle.loads(&s.body, &w, &w_rate, &self.surroundings)
     }
 
     /// Integrates over `duration` (s) with RK4 sub-steps of at most the maximum step.
     pub fn advance(&mut self, duration: f64) {
-        let Self {
-            body,
-            loads,
-            ground,
-            state,
-            ..
-        } = self;
+        let dynamic = self.vehicle.loads_vary_with_state();
+        let lag = self.vehicle.has_motor_dynamics();
         for_each_substep(duration, self.max_step, |h| {
-            if ground.holds(body, loads, state) {
-                ground.rest(state);
+            if self.ground.holds(&self.state.body, || self.ground_load()) {
+                self.ground.rest(&mut self.state.body);
+                if lag {
+                    // The rotors spin up or down on the ground as well.
+                    let (vehicle, command) = (&self.vehicle, &self.command);
+                    let surroundings = &self.surroundings;
+                    self.state = rk4_step(&self.state, h, |s| VehicleState {
+                        body: RigidBodyState::zero(),
+                        ..vehicle.derivative(s, command, surroundings)
+                    });
+                }
                 return;
             }
-            *state = rk4_step(state, h, |s| derivative(body, loads, s));
-            state.normalize_attitude();
-            ground.touch_down(state);
+            if dynamic {
+                let (vehicle, command, surroundings) = (&self.vehicle, &self.command, &self.surroundings);
+                self.state = rk4_step(&self.state, h, |s| vehicle.derivative(s, command, surroundings));
+            } else {
+                let (body, loads) = (&self.vehicle.body, &self.held_loads);
+                self.state.body = rk4_step(&self.state.body, h, |s| rigid_body::derivative(body, loads, s));
+            }
+            self.state.body.normalize_attitude();
+            self.ground.touch_down(&mut self.state.body);
         });
     }
 
-    /// Time derivative of the current state under the current rotor speeds,
-    /// ignoring the ground.
+    /// Time derivative of the whole state under the current command and
+    /// surroundings, ignoring the ground.
+    pub fn derivative(&self) -> VehicleState {
+        self.vehicle
+            .derivative(&self.state, &self.command, &self.surroundings)
+    }
+
+    /// Time derivative of the rigid-body state, ignoring the ground.
     pub fn state_derivative(&self) -> RigidBodyState {
-        derivative(&self.body, &self.loads, &self.state)
+        self.derivative().body
     }
 
     /// Whether the ground carries the vehicle in its current state (see [`Ground`]).
     pub fn is_held_by_ground(&self) -> bool {
-        self.ground.holds(&self.body, &self.loads, &self.state)
+        self.ground.holds(&self.state.body, || self.ground_load())
     }
 
-    /// Weight minus the upward component of the thrust (N): the ground can hold
-    /// the vehicle while this is >= 0. A continuous function of state and
-    /// rotor speeds, for an external integrator's event detection.
+    /// Weight minus the upward component of the other forces on the vehicle
+    /// at rest where it is (N): the ground can hold it while this is >= 0. A
+    /// continuous function of state and inputs, for an external integrator's
+    /// event detection.
     pub fn ground_load(&self) -> f64 {
-        Ground::load(&self.body, &self.loads, &self.state)
+        let loads = if self.vehicle.loads_vary_with_state() {
+            let mut rest = self.state;
+            rest.body.velocity.fill(0.0);
+            rest.body.rates.fill(0.0);
+            self.loads_at(&rest)
+        } else {
+            self.held_loads
+        };
+        Ground::load(&self.vehicle.body, &loads, &self.state.body)
     }
 
     /// A touchdown if the vehicle is in contact with the ground (see
     /// [`Ground::touch_down`]); returns whether it was.
     pub fn touch_down(&mut self) -> bool {
-        self.ground.touch_down(&mut self.state)
+        self.ground.touch_down(&mut self.state.body)
     }
 
-    /// Replaces the state exactly as given, for an external integrator that
-    /// owns it (Model Exchange); see [`Self::set_state`] for the normalizing one.
+    /// Replaces the rigid-body state exactly as given, for an external
+    /// integrator that owns it (Model Exchange); see [`Self::set_state`] for
+    /// the normalizing one.
     pub fn set_state_unnormalized(&mut self, state: RigidBodyState) {
-        self.state = state;
+        self.state.body = state;
+        self.update_held_loads();
+    }
+
+    /// Replaces the rotor speed states (rad/s), as an external integrator
+    /// computed them. Without motor dynamics they are not used.
+    pub fn set_rotor_states(&mut self, rotors: &[f64; ROTOR_COUNT]) {
+        self.state.rotors = *rotors;
+        self.update_held_loads();
     }
 
     /// The airframe parameters.
@@ -166,40 +233,64 @@ impl Hexacopter {
         &self.airframe
     }
 
-    /// The allocation matrix built from the rotor table.
-    pub fn allocation(&self) -> &Allocation {
-        &self.allocation
+    /// The vehicle's ODE.
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
     }
 
-    /// Current state.
+    /// The allocation matrix built from the rotor table.
+    pub fn allocation(&self) -> &Allocation {
+        &self.vehicle.allocation
+    }
+
+    /// Current rigid-body state.
     pub fn state(&self) -> &RigidBodyState {
+        &self.state.body
+    }
+
+    /// Current state, rotor speeds included.
+    pub fn vehicle_state(&self) -> &VehicleState {
         &self.state
     }
 
-    /// Replaces the state (the quaternion is normalized).
+    /// Replaces the rigid-body state (the quaternion is normalized).
     pub fn set_state(&mut self, mut state: RigidBodyState) {
         state.normalize_attitude();
-        self.state = state;
+        self.set_state_unnormalized(state);
     }
 
-    /// Rotor speeds actually applied, after clamping (rad/s).
+    /// Rotor speeds that act (rad/s): the rotor states with motor dynamics,
+    /// otherwise the clamped commands.
     pub fn rotor_speeds(&self) -> &[f64; ROTOR_COUNT] {
-        &self.rotor_speeds
+        if self.vehicle.has_motor_dynamics() {
+            &self.state.rotors
+        } else {
+            &self.command
+        }
     }
 
-    /// Thrust and torques of the applied rotor speeds, eqs. (17)-(21).
+    /// Rotor speed commands after clamping (rad/s).
+    pub fn rotor_commands(&self) -> &[f64; ROTOR_COUNT] {
+        &self.command
+    }
+
+    /// Thrust and torques of the rotors at their current speeds and health,
+    /// eqs. (17)-(21) (drag moments and external torque not included).
     pub fn wrench(&self) -> Wrench {
-        self.loads.wrench
+        let (thrust, torque) = self
+            .vehicle
+            .rotor_wrench(self.rotor_speeds(), &self.surroundings.health);
+        Wrench { thrust, torque }
     }
 
     /// Rotor angular momentum along body +z (kg m^2/s).
     pub fn rotor_momentum(&self) -> f64 {
-        self.loads.rotor_momentum
+        self.airframe.rotor_inertia * self.vehicle.allocation.spin_sum(self.rotor_speeds())
     }
 
     /// ZYX Euler angles of the current attitude.
     pub fn euler_angles(&self) -> EulerAngles {
-        EulerAngles::from_quaternion(&self.state.attitude)
+        EulerAngles::from_quaternion(&self.state.body.attitude)
     }
 
     /// Largest internal step (s).

@@ -1,16 +1,18 @@
-//! Exact Jacobians of the free-flight model, for `fmi2GetDirectionalDerivative`.
+//! Exact Jacobians of the vehicle model, for `fmi2GetDirectionalDerivative`.
 //!
-//! The model is `dx/dt = f(x, w)`: the 13 states `x` in the order of
-//! [`RigidBodyState::to_array`] (x, y, z, vx, vy, vz, q0, q1, q2, q3, p, q, r),
-//! the six applied rotor speeds `w = (w_1, ..., w_6)` (rad/s), and `f` the
-//! right-hand side [`rigid_body::derivative`] with the loads of eqs. (17)-(22)
-//! computed from `w` (thrust and torques `A (w_i^2)`, rotor momentum
-//! `J_r sum_i s_i w_i`). The outputs are `y = (roll, pitch, yaw, T, tau_roll,
-//! tau_pitch, tau_yaw)`: the Euler angles of the quaternion and the wrench.
+//! The model is `dx/dt = f(x, u)`: the 19 states `x` in the order of
+//! [`VehicleState::to_array`] (x, y, z, vx, vy, vz, q0, q1, q2, q3, p, q, r,
+//! w_1 .. w_6), and the inputs `u` in the order of [`INPUT_COUNT`]: the six
+//! clamped rotor speed commands (rad/s), the wind (3, m/s), the external force
+//! (3, N), the external torque (3, N m) and the six rotor healths; `f` is
+//! [`Vehicle::derivative`]. The outputs are `y = (roll, pitch, yaw, T,
+//! tau_roll, tau_pitch, tau_yaw)`: the Euler angles of the quaternion and the
+//! rotors' wrench. [`FreeFlight`] is the paper's model alone (13 states, the
+//! rotor speeds as inputs), the view the paper's linearization takes.
 //!
 //! Every derivative here is forward-mode automatic differentiation: one
 //! evaluation of the same generic code on [`Dual64`] numbers whose dual parts
-//! are the seed direction gives `J_x dx + J_w dw` exactly (to rounding, with
+//! are the seed direction gives `J_x dx + J_u du` exactly (to rounding, with
 //! no step-size error as in finite differences). A full Jacobian is one such
 //! pass per column.
 //!
@@ -21,9 +23,10 @@
 //! - The quaternion as it enters `f`: not renormalized, so a seed along q
 //!   itself (off the unit sphere's tangent space) gets the derivative of the
 //!   formulas as written. The renormalization after each step is not part of `f`.
-//! - The rotor speeds as applied: the clamp of the command to
-//!   [0, motor_speed_max] in [`Hexacopter::set_rotor_speeds`] comes before `w`.
-//!   (An FMU input at a clamp limit has a zero derivative outward.)
+//! - The rotor commands as clamped: the clamp to [0, motor_speed_max] comes
+//!   before `u` (an FMU input at a clamp limit has a zero derivative outward).
+//! - The motor lag's time constant switches where the command equals the
+//!   speed; there the derivative is the one of the side taken (`tau_down`).
 //! - Constants have zero tangents: no derivatives with respect to parameters.
 
 use nalgebra::{convert, Quaternion, RealField, SMatrix, SVector, Vector3};
@@ -32,8 +35,13 @@ use num_dual::Dual64;
 use super::euler::EulerAngles;
 use super::hexacopter::Hexacopter;
 use super::params::Airframe;
-use super::rigid_body::{self, GenericLoads, MassProperties, RigidBodyState, STATE_COUNT};
+use super::rigid_body::{self, Loads, MassProperties, RigidBodyState, STATE_COUNT};
 use super::rotors::{Allocation, ROTOR_COUNT};
+use super::vehicle::{Surroundings, VehicleState, VEHICLE_STATE_COUNT};
+
+/// Number of inputs of the vehicle's linearization: six rotor commands, wind
+/// (3), external force (3), external torque (3), six rotor healths.
+pub const INPUT_COUNT: usize = 2 * ROTOR_COUNT + 9;
 
 /// Number of outputs with directional derivatives: roll, pitch, yaw (rad),
 /// thrust (N), tau_roll, tau_pitch, tau_yaw (N m).
@@ -75,18 +83,18 @@ impl FreeFlight {
     /// `J_r sum_i s_i w_i`, in any scalar: [`Allocation::wrench`] and
     /// [`Allocation::spin_sum`] are f64 only, and the input Jacobian needs the
     /// loads as functions of `w`.
-    pub fn loads<T: RealField + Copy>(&self, w: &[T; ROTOR_COUNT]) -> GenericLoads<T> {
+    pub fn loads<T: RealField + Copy>(&self, w: &[T; ROTOR_COUNT]) -> Loads<T> {
         let matrix = self.allocation.matrix.map(convert::<f64, T>);
         let w_sq = SVector::<T, ROTOR_COUNT>::from_fn(|i, _| w[i] * w[i]);
         let u = matrix * w_sq;
         let spin_sum = (0..ROTOR_COUNT).fold(T::zero(), |sum, i| {
             sum + convert::<f64, T>(self.allocation.spins[i]) * w[i]
         });
-        GenericLoads {
-            thrust: u[0],
-            torque: Vector3::new(u[1], u[2], u[3]),
-            rotor_momentum: convert::<f64, T>(self.rotor_inertia) * spin_sum,
-        }
+        Loads::paper(
+            u[0],
+            Vector3::new(u[1], u[2], u[3]),
+            convert::<f64, T>(self.rotor_inertia) * spin_sum,
+        )
     }
 
     /// `f(x, w)` in any scalar: the free-flight derivative of `state` under
@@ -183,36 +191,67 @@ pub fn euler_jacobian(q: &Quaternion<f64>) -> SMatrix<f64, 3, 4> {
     }))
 }
 
-/// d(dx/dt)/dx of the plant at its current state and applied rotor speeds;
-/// see [`FreeFlight::state_jacobian`].
+/// d(dx/dt)/dx of the paper's model at the plant's current state and
+/// applied rotor speeds; see [`FreeFlight::state_jacobian`].
 pub fn state_jacobian(plant: &Hexacopter) -> SMatrix<f64, 13, 13> {
     FreeFlight::of(plant).state_jacobian(plant.state(), plant.rotor_speeds())
 }
 
-/// d(dx/dt)/dw of the plant at its current state and applied rotor speeds;
-/// see [`FreeFlight::input_jacobian`].
+/// d(dx/dt)/dw of the paper's model at the plant's current state and
+/// applied rotor speeds; see [`FreeFlight::input_jacobian`].
 pub fn input_jacobian(plant: &Hexacopter) -> SMatrix<f64, 13, 6> {
     FreeFlight::of(plant).input_jacobian(plant.state(), plant.rotor_speeds())
 }
 
-/// `J_x d_state + J_w d_w` of the plant's state derivative at its current
-/// point; see [`FreeFlight::directional_derivative`].
-pub fn directional_derivative(
-    plant: &Hexacopter,
-    d_state: &[f64; STATE_COUNT],
-    d_w: &[f64; ROTOR_COUNT],
-) -> [f64; STATE_COUNT] {
-    FreeFlight::of(plant).directional_derivative(plant.state(), plant.rotor_speeds(), d_state, d_w)
+/// Tangents of the whole vehicle model at a point: of the 19 state
+/// derivatives and of the outputs (roll, pitch, yaw, T, tau_roll,
+/// tau_pitch, tau_yaw).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleTangents {
+    /// d(dx/dt) in the order of [`VehicleState::to_array`].
+    pub derivatives: [f64; VEHICLE_STATE_COUNT],
+    /// d(roll, pitch, yaw, T, tau_roll, tau_pitch, tau_yaw).
+    pub outputs: [f64; OUTPUT_COUNT],
 }
 
-/// Tangents of the plant's outputs (roll, pitch, yaw, T, tau_roll,
-/// tau_pitch, tau_yaw) for a seed; see [`FreeFlight::output_directional_derivative`].
-pub fn output_directional_derivative(
+/// `J_x d_state + J_u d_inputs` of the plant's state derivative and outputs
+/// at its current state, command and surroundings: one dual pass. `d_inputs`
+/// in the order of [`INPUT_COUNT`]; the command's part is along the clamped
+/// command (the caller zeroes it where the clamp binds).
+pub fn directional_derivative(
     plant: &Hexacopter,
-    d_state: &[f64; STATE_COUNT],
-    d_w: &[f64; ROTOR_COUNT],
-) -> [f64; OUTPUT_COUNT] {
-    FreeFlight::of(plant).output_directional_derivative(plant.state(), plant.rotor_speeds(), d_state, d_w)
+    d_state: &[f64; VEHICLE_STATE_COUNT],
+    d_inputs: &[f64; INPUT_COUNT],
+) -> VehicleTangents {
+    let vehicle = plant.vehicle();
+    let x = VehicleState::from_array(&dual_array(&plant.vehicle_state().to_array(), d_state));
+    let u = input_array(plant.rotor_commands(), plant.surroundings());
+    let u = dual_array(&u, d_inputs);
+    let command: [Dual64; ROTOR_COUNT] = std::array::from_fn(|i| u[i]);
+    let part = |k: usize| Vector3::new(u[k], u[k + 1], u[k + 2]);
+    let surroundings = Surroundings {
+        wind: part(ROTOR_COUNT),
+        force: part(ROTOR_COUNT + 3),
+        torque: part(ROTOR_COUNT + 6),
+        health: std::array::from_fn(|i| u[ROTOR_COUNT + 9 + i]),
+    };
+    let derivatives = tangents(&vehicle.derivative(&x, &command, &surroundings).to_array());
+    let (w, _) = vehicle.rotor_speeds_and_rates(&x.rotors, &command);
+    let (thrust, torque) = vehicle.rotor_wrench(&w, &surroundings.health);
+    let e = EulerAngles::from_quaternion(&x.body.attitude);
+    let outputs = tangents(&[e.roll, e.pitch, e.yaw, thrust, torque.x, torque.y, torque.z]);
+    VehicleTangents { derivatives, outputs }
+}
+
+/// The inputs of the linearization in the order of [`INPUT_COUNT`].
+fn input_array(command: &[f64; ROTOR_COUNT], s: &Surroundings) -> [f64; INPUT_COUNT] {
+    let mut u = [0.0; INPUT_COUNT];
+    u[..ROTOR_COUNT].copy_from_slice(command);
+    for (k, v) in [s.wind, s.force, s.torque].iter().enumerate() {
+        u[ROTOR_COUNT + 3 * k..ROTOR_COUNT + 3 * k + 3].copy_from_slice(v.as_slice());
+    }
+    u[ROTOR_COUNT + 9..].copy_from_slice(&s.health);
+    u
 }
 
 /// State and rotor speeds as dual numbers whose dual parts are the seed.

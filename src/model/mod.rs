@@ -3,16 +3,21 @@
 pub mod euler;
 pub mod ground;
 pub mod hexacopter;
+pub mod imu;
 pub mod integrator;
 pub mod jacobian;
+pub mod noise;
 pub mod params;
 pub mod rigid_body;
 pub mod rotors;
+pub mod vehicle;
 
 pub use euler::EulerAngles;
 pub use ground::Ground;
 pub use hexacopter::{Hexacopter, RotorSpeedError, DEFAULT_MAX_STEP};
+pub use imu::{Imu, ImuParams, ImuReading, SensorNoise};
 pub use jacobian::FreeFlight;
-pub use params::{Airframe, ParamError, ParamWarning, Severity, DEFAULT_MOTOR_SPEED_MAX};
+pub use params::{Airframe, MotorLag, ParamError, ParamWarning, Severity, DEFAULT_MOTOR_SPEED_MAX};
 pub use rigid_body::{RigidBodyState, STATE_COUNT};
 pub use rotors::{Allocation, Rotor, Wrench, HEXA_X, ROTOR_COUNT};
+pub use vehicle::{Surroundings, Vehicle, VehicleState, VEHICLE_STATE_COUNT};

@@ -26,6 +26,32 @@ pub struct Airframe {
     pub rotor_inertia: f64,
     /// Upper limit of every rotor speed (rad/s); commands are clamped to [0, limit].
     pub motor_speed_max: f64,
+    /// Motor time constants (s) of the first-order lag from the command to the
+    /// rotor speed: `up` where the command is above the speed, `down` below.
+    /// Both 0 (the paper): the speeds follow the command at once.
+    pub motor_time_constant: MotorLag,
+    /// Quadratic body drag coefficients (Cd_x, Cd_y, Cd_z) along the body axes,
+    /// N/(m/s)^2: F = -|v_a| diag(Cd) v_a at the centre of gravity. 0: none.
+    pub body_drag: [f64; 3],
+    /// Rotor drag (H-force) coefficient k_d (N s/(m rad) = kg/rad): each rotor
+    /// feels -k_d w_i times the in-plane air velocity at its hub. 0: none.
+    pub rotor_drag: f64,
+}
+
+/// Time constants of the motors' first-order lag (s).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct MotorLag {
+    /// While spinning up (command above the speed).
+    pub up: f64,
+    /// While spinning down.
+    pub down: f64,
+}
+
+impl MotorLag {
+    /// Whether the rotor speeds are states of their own (both constants > 0).
+    pub fn is_on(&self) -> bool {
+        self.up > 0.0 && self.down > 0.0
+    }
 }
 
 impl Airframe {
@@ -40,7 +66,21 @@ impl Airframe {
             inertia: [0.14822, 0.053208, 0.29239],
             rotor_inertia: 3.357e-5,
             motor_speed_max: DEFAULT_MOTOR_SPEED_MAX,
+            motor_time_constant: MotorLag::default(),
+            body_drag: [0.0; 3],
+            rotor_drag: 0.0,
         }
+    }
+
+    /// Whether any effect beyond the paper is on: motor dynamics or drag.
+    pub fn has_extras(&self) -> bool {
+        self.motor_time_constant.is_on() || self.has_drag()
+    }
+
+    /// Whether the air acts on the vehicle (body or rotor drag): only then
+    /// does the wind matter.
+    pub fn has_drag(&self) -> bool {
+        self.body_drag.iter().any(|&c| c != 0.0) || self.rotor_drag != 0.0
     }
 
     /// Rotor speed (rad/s) at which six equal rotors carry the weight: sqrt(m g / (6 C_T)).
@@ -63,6 +103,12 @@ impl Airframe {
             ("Jzz", self.inertia[2]),
             ("J_r", self.rotor_inertia),
             ("motor_speed_max", self.motor_speed_max),
+            ("motor_time_constant_up", self.motor_time_constant.up),
+            ("motor_time_constant_down", self.motor_time_constant.down),
+            ("Cd_x", self.body_drag[0]),
+            ("Cd_y", self.body_drag[1]),
+            ("Cd_z", self.body_drag[2]),
+            ("rotor_drag_coefficient", self.rotor_drag),
         ];
         if let Some(&(name, value)) = named.iter().find(|(_, v)| !v.is_finite()) {
             return Err(NotFinite { name, value });
@@ -95,6 +141,28 @@ impl Airframe {
         non_negative("C_tau", self.c_tau)?;
         non_negative("g", self.g)?;
         non_negative("J_r", self.rotor_inertia)?;
+        for (name, value) in &named[10..] {
+            non_negative(name, *value)?;
+        }
+        let lag = self.motor_time_constant;
+        if (lag.up > 0.0) != (lag.down > 0.0) {
+            // One zero constant would make the speed jump one way and lag the
+            // other: not a first-order lag, and no ODE for the integrator.
+            let (name, value) = if lag.up > 0.0 {
+                ("motor_time_constant_down", lag.down)
+            } else {
+                ("motor_time_constant_up", lag.up)
+            };
+            return Err(BothOrNeither {
+                name,
+                value,
+                other: if lag.up > 0.0 {
+                    "motor_time_constant_up"
+                } else {
+                    "motor_time_constant_down"
+                },
+            });
+        }
 
         let mut warnings = Vec::new();
         let [a, b, c] = self.inertia;
@@ -167,6 +235,25 @@ pub enum ParamError {
         /// The rejected value.
         value: f64,
     },
+    /// A time constant is positive but shorter than the integrator's step.
+    BelowStep {
+        /// Parameter name as in the FMU interface.
+        name: &'static str,
+        /// The rejected value (s).
+        value: f64,
+        /// The largest integrator step (s).
+        step: f64,
+    },
+    /// The value is 0 while its partner `other` is positive (or the reverse):
+    /// the two must be set together.
+    BothOrNeither {
+        /// Parameter name as in the FMU interface.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The parameter it goes with.
+        other: &'static str,
+    },
 }
 
 impl ParamError {
@@ -176,7 +263,9 @@ impl ParamError {
             Self::NotFinite { name, .. }
             | Self::NotPositive { name, .. }
             | Self::TooLarge { name, .. }
-            | Self::Negative { name, .. } => name,
+            | Self::Negative { name, .. }
+            | Self::BelowStep { name, .. }
+            | Self::BothOrNeither { name, .. } => name,
         }
     }
 }
@@ -187,6 +276,15 @@ impl fmt::Display for ParamError {
             Self::NotFinite { name, value } => write!(f, "parameter {name} = {value} is not finite"),
             Self::NotPositive { name, value } => write!(f, "parameter {name} = {value} must be > 0"),
             Self::Negative { name, value } => write!(f, "parameter {name} = {value} must be >= 0"),
+            Self::BelowStep { name, value, step } => write!(
+                f,
+                "parameter {name} = {value} s is shorter than integrator_max_step = {step} s: RK4 cannot follow \
+                 it; use 0 (no motor dynamics), a longer time constant or a shorter integrator_max_step"
+            ),
+            Self::BothOrNeither { name, value, other } => write!(
+                f,
+                "parameter {name} = {value}: {other} and {name} must both be 0 (no motor dynamics) or both > 0"
+            ),
             Self::TooLarge { name, value } => {
                 write!(
                     f,

@@ -11,7 +11,6 @@ use nalgebra::{convert, Matrix3, Quaternion, RealField, Scalar, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::integrator::OdeState;
-use super::rotors::Wrench;
 
 /// Position, velocity, attitude and body rates of the vehicle, in scalar `T`
 /// (`f64` for simulation, a dual number for derivatives).
@@ -68,6 +67,17 @@ impl RigidBodyState {
 }
 
 impl<T: RealField + Copy> RigidBodyState<T> {
+    /// Every component zero (a time derivative of nothing moving).
+    pub fn zero() -> Self {
+        let zero = T::zero();
+        Self {
+            position: Vector3::zeros(),
+            velocity: Vector3::zeros(),
+            attitude: Quaternion::new(zero, zero, zero, zero),
+            rates: Vector3::zeros(),
+        }
+    }
+
     /// The states in the order x, y, z, vx, vy, vz, q0, q1, q2, q3, p, q, r
     /// (the row and column order of the Jacobians).
     pub fn to_array(&self) -> [T; STATE_COUNT] {
@@ -129,67 +139,60 @@ pub fn body_z_in_earth<T: RealField + Copy>(q: &Quaternion<T>) -> Vector3<T> {
     )
 }
 
-/// Everything the right-hand side needs besides the state, held constant over
-/// one integration step (the rotor speeds are a zero-order hold). This is the
-/// `f64` form the plant stores; [`GenericLoads`] is the same in any scalar.
+/// Everything the right-hand side needs besides the state, in scalar `T`
+/// (`f64` for simulation, a dual number for derivatives): the rotors' wrench,
+/// their angular momentum and its rate, and the forces and torques of the
+/// effects beyond the paper (drag, external loads). With `extras` false the
+/// last three are absent and [`derivative`] is the paper's model, operation
+/// for operation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct BodyLoads {
-    /// Thrust and rotor torques from the allocation.
-    pub wrench: Wrench,
-    /// Rotor angular momentum h along body +z, J_r sum_i s_i w_i = -J_r w_r (kg m^2/s).
-    pub rotor_momentum: f64,
-}
-
-/// [`BodyLoads`] in scalar `T`, for evaluating the right-hand side on dual
-/// numbers. A separate type because [`Wrench`] (of `rotors`) is `f64` only.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GenericLoads<T: Scalar> {
-    /// Total thrust T of eq. (17) (N).
+pub struct Loads<T: Scalar = f64> {
+    /// Total thrust T along body +z, eq. (17) with rotor health (N).
     pub thrust: T,
-    /// (tau_roll, tau_pitch, tau_yaw) of eqs. (18), (19), (21) (N m).
+    /// Body torque (N m): the rotors' (18), (19), (21), plus with `extras` the
+    /// rotor-drag moments and the external torque.
     pub torque: Vector3<T>,
-    /// Rotor angular momentum h along body +z (kg m^2/s).
+    /// Rotor angular momentum h along body +z, J_r sum_i s_i w_i = -J_r w_r (kg m^2/s).
     pub rotor_momentum: T,
+    /// dh/dt along body +z (kg m^2/s^2): non-zero only with motor dynamics.
+    pub rotor_momentum_rate: T,
+    /// Force in the body frame besides the thrust: body and rotor drag (N).
+    pub force_body: Vector3<T>,
+    /// Force in the earth frame besides gravity: the external force (N).
+    pub force_earth: Vector3<T>,
+    /// Whether the rate, the two forces (and the extra torque) are in use.
+    pub extras: bool,
 }
 
-/// The loads as [`derivative`] reads them, in scalar `T`: implemented by the
-/// plant's [`BodyLoads`] (`f64`) and by [`GenericLoads<T>`] (any scalar).
-pub trait RotorLoads<T> {
-    /// Total thrust along body +z (N).
-    fn thrust(&self) -> T;
-    /// Body torques (N m).
-    fn torque(&self) -> Vector3<T>;
-    /// Rotor angular momentum along body +z (kg m^2/s).
-    fn rotor_momentum(&self) -> T;
+impl<T: RealField + Copy> Loads<T> {
+    /// The paper's loads: a wrench and a rotor momentum, nothing else.
+    pub fn paper(thrust: T, torque: Vector3<T>, rotor_momentum: T) -> Self {
+        Self {
+            thrust,
+            torque,
+            rotor_momentum,
+            rotor_momentum_rate: T::zero(),
+            force_body: Vector3::zeros(),
+            force_earth: Vector3::zeros(),
+            extras: false,
+        }
+    }
+
+    /// The force besides gravity in the earth frame (N), at attitude `q`:
+    /// thrust, drag and external force.
+    pub fn force_in_earth(&self, q: &Quaternion<T>) -> Vector3<T> {
+        let thrust = body_z_in_earth(q) * self.thrust;
+        if self.extras {
+            thrust + rotation_matrix(q) * self.force_body + self.force_earth
+        } else {
+            thrust
+        }
+    }
 }
 
-impl RotorLoads<f64> for BodyLoads {
-    #[inline]
-    fn thrust(&self) -> f64 {
-        self.wrench.thrust
-    }
-    #[inline]
-    fn torque(&self) -> Vector3<f64> {
-        self.wrench.torque
-    }
-    #[inline]
-    fn rotor_momentum(&self) -> f64 {
-        self.rotor_momentum
-    }
-}
-
-impl<T: Scalar + Copy> RotorLoads<T> for GenericLoads<T> {
-    #[inline]
-    fn thrust(&self) -> T {
-        self.thrust
-    }
-    #[inline]
-    fn torque(&self) -> Vector3<T> {
-        self.torque
-    }
-    #[inline]
-    fn rotor_momentum(&self) -> T {
-        self.rotor_momentum
+impl Default for Loads {
+    fn default() -> Self {
+        Self::paper(0.0, Vector3::zeros(), 0.0)
     }
 }
 
@@ -218,31 +221,41 @@ impl MassProperties {
 
 /// Time derivative of the state: the free-flight equations (no ground contact).
 ///
-/// Generic over the scalar; the `f64` instantiation is the plant's hot path and
-/// does the same operations in the same order as the original `f64` code (the
-/// constants `T::zero()` and `convert(0.5)` are the literals for `f64`), so it
-/// is bit-identical to it. The quaternion is used as given, not renormalized.
+/// Generic over the scalar; the `f64` instantiation is the plant's hot path.
+/// Without `loads.extras` it does the paper's operations in the paper's order
+/// (the constants `T::zero()` and `convert(0.5)` are the literals for `f64`);
+/// the extra terms are added only when present, so the paper's model is
+/// bit-identical to what it was before they existed. The quaternion is used
+/// as given, not renormalized.
 pub fn derivative<T: RealField + Copy>(
     body: &MassProperties<T>,
-    loads: &impl RotorLoads<T>,
+    loads: &Loads<T>,
     s: &RigidBodyState<T>,
 ) -> RigidBodyState<T> {
     let nu = s.rates;
     let zero = T::zero();
     // (24) with R (not R^T), written in quaternion form as in (26).
-    let acceleration =
-        body_z_in_earth(&s.attitude) * (loads.thrust() / body.mass) - Vector3::new(zero, zero, body.g);
+    let mut acceleration =
+        body_z_in_earth(&s.attitude) * (loads.thrust / body.mass) - Vector3::new(zero, zero, body.g);
+    if loads.extras {
+        // m dv/dt = G + Q(q) ([0, 0, T] + F_body) + F_ext.
+        acceleration += (rotation_matrix(&s.attitude) * loads.force_body + loads.force_earth) / body.mass;
+    }
     // (12)-(14): dq/dt = 1/2 q (x) (0, nu).
     let attitude_rate = s.attitude * Quaternion::from_imag(nu) * convert::<f64, T>(0.5);
-    // (27)-(29) with the derived gyroscopic sign: J dnu/dt = tau - nu x (J nu) - nu x h e3.
-    let h = loads.rotor_momentum();
+    // (27)-(29) with the derived gyroscopic sign:
+    // J dnu/dt = tau - nu x (J nu) - nu x h e3 (- dh/dt e3 with motor dynamics).
+    let h = loads.rotor_momentum;
     let j_nu = body.inertia.component_mul(&nu);
     let gyroscopic = Vector3::new(nu.y * h, -nu.x * h, zero);
-    let angular_acceleration = (loads.torque() - nu.cross(&j_nu) - gyroscopic).component_div(&body.inertia);
+    let mut net_torque = loads.torque - nu.cross(&j_nu) - gyroscopic;
+    if loads.extras {
+        net_torque.z -= loads.rotor_momentum_rate;
+    }
     RigidBodyState {
         position: s.velocity,
         velocity: acceleration,
         attitude: attitude_rate,
-        rates: angular_acceleration,
+        rates: net_torque.component_div(&body.inertia),
     }
 }

@@ -1,9 +1,16 @@
 //! The simulator as a Model Exchange model: the importer's integrator owns the
-//! 13 continuous states; the controller's samples are time events, and the
-//! ground's touchdown and lift-off are state events.
+//! 19 continuous states (the rigid body's 13 and the six rotor speeds); the
+//! controller's and the IMU's samples are time events, and the ground's
+//! touchdown and lift-off are state events.
+//!
+//! The rotor speeds are states whether or not the motors lag (FMI 2.0 fixes
+//! the number of states in the model description). Without motor dynamics
+//! they are inert: their derivative is 0, the rotors run at the clamped
+//! command, and the states are set to the command at every event iteration
+//! (states change only at events).
 
-use super::{SimError, Simulator, SAMPLE_TOLERANCE};
-use crate::model::{RigidBodyState, STATE_COUNT};
+use super::{SimError, Simulator};
+use crate::model::{VehicleState, STATE_COUNT, VEHICLE_STATE_COUNT};
 
 /// Number of event indicators: one, for the ground contact.
 pub const EVENT_INDICATOR_COUNT: usize = 1;
@@ -13,13 +20,14 @@ pub const EVENT_INDICATOR_COUNT: usize = 1;
 pub struct EventUpdate {
     /// The continuous states were changed (touchdown, quaternion renormalized).
     pub states_changed: bool,
-    /// Time of the next time event (the next controller sample), if any (s).
+    /// Time of the next time event (the next controller or IMU sample), if any (s).
     pub next_event_time: Option<f64>,
 }
 
-/// Nominal magnitudes of the states, in state order, for the integrator's
-/// error weights: metres, m/s, the unit quaternion, rad/s.
-const NOMINALS: [f64; STATE_COUNT] = [10.0, 10.0, 10.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+/// Nominal magnitudes of the rigid-body states, in state order, for the
+/// integrator's error weights: metres, m/s, the unit quaternion, rad/s.
+const BODY_NOMINALS: [f64; STATE_COUNT] =
+    [10.0, 10.0, 10.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
 
 impl Simulator {
     /// Sets the time (s), as the integrator advances it.
@@ -27,60 +35,77 @@ impl Simulator {
         self.time = time;
     }
 
-    /// The continuous states x, y, z, vx, vy, vz, q0, q1, q2, q3, p, q, r.
-    pub fn continuous_states(&self) -> [f64; STATE_COUNT] {
-        self.state().to_array()
+    /// The continuous states x, y, z, vx, vy, vz, q0, q1, q2, q3, p, q, r,
+    /// w_1 .. w_6.
+    pub fn continuous_states(&self) -> [f64; VEHICLE_STATE_COUNT] {
+        self.plant.vehicle_state().to_array()
     }
 
     /// Sets the continuous states as the integrator computed them. A
     /// quaternion of zero norm is no attitude and is refused.
-    pub fn set_continuous_states(&mut self, x: &[f64; STATE_COUNT]) -> Result<(), SimError> {
-        let state = RigidBodyState::from_array(x);
+    pub fn set_continuous_states(&mut self, x: &[f64; VEHICLE_STATE_COUNT]) -> Result<(), SimError> {
+        let state = VehicleState::from_array(x);
         // Refused only when there is no direction: a huge one is normalized at the next event.
-        let norm = state.attitude.norm();
+        let norm = state.body.attitude.norm();
         if norm.is_nan() || norm <= 1e-12 {
             return Err(SimError::ZeroQuaternion);
         }
-        self.plant.set_state_unnormalized(state);
+        self.plant.set_state_unnormalized(state.body);
+        self.plant.set_rotor_states(&state.rotors);
         Ok(())
     }
 
-    /// Nominal values of the continuous states.
-    pub fn nominals_of_continuous_states(&self) -> [f64; STATE_COUNT] {
-        NOMINALS
+    /// Nominal values of the continuous states: the rotor speeds' is the
+    /// hover speed.
+    pub fn nominals_of_continuous_states(&self) -> [f64; VEHICLE_STATE_COUNT] {
+        let hover = self.params.airframe.hover_speed();
+        let nominal = if hover.is_finite() && hover > 1.0 {
+            hover
+        } else {
+            1.0
+        };
+        std::array::from_fn(|k| {
+            if k < STATE_COUNT {
+                BODY_NOMINALS[k]
+            } else {
+                nominal
+            }
+        })
     }
 
-    /// In mode 0 the rotor speeds follow the inputs directly in Model Exchange
-    /// (there is no communication step to hold them over).
-    pub(super) fn apply_motor_inputs(&mut self) {
+    /// The inputs act on the plant at once in Model Exchange (there is no
+    /// communication step to hold them over): in mode 0 the rotor commands,
+    /// in every mode the surroundings.
+    pub(super) fn apply_inputs(&mut self) {
         if !self.is_controlled() {
             // Inputs are checked for finiteness when set.
-            let _ = self.plant.set_rotor_speeds(&self.inputs.motor_speeds);
+            let _ = self.plant.set_rotor_commands(&self.inputs.motor_speeds);
         }
+        self.plant.set_surroundings(&self.surroundings);
     }
 
-    /// Time derivatives of the continuous states under the inputs; zero while
-    /// the ground holds the vehicle.
-    pub fn derivatives(&mut self) -> [f64; STATE_COUNT] {
-        self.apply_motor_inputs();
+    /// Time derivatives of the continuous states under the inputs; those of
+    /// the rigid body are zero while the ground holds the vehicle.
+    pub fn derivatives(&mut self) -> [f64; VEHICLE_STATE_COUNT] {
+        self.apply_inputs();
         self.current_derivatives()
     }
 
-    /// Time derivatives of the continuous states under the rotor speeds last
-    /// applied; zero while the ground holds the vehicle.
-    pub fn current_derivatives(&self) -> [f64; STATE_COUNT] {
+    /// Time derivatives of the continuous states under the inputs last
+    /// applied; those of the rigid body are zero while the ground holds the vehicle.
+    pub fn current_derivatives(&self) -> [f64; VEHICLE_STATE_COUNT] {
+        let mut d = self.plant.derivative();
         if self.on_ground {
-            [0.0; STATE_COUNT]
-        } else {
-            self.plant.state_derivative().to_array()
+            d.body = crate::model::RigidBodyState::zero();
         }
+        d.to_array()
     }
 
     /// The ground's event indicator: while flying, z (touchdown when it
     /// crosses 0 downward); while held, weight minus vertical thrust (lift-off
     /// when it crosses 0). Constant 1 without ground.
     pub fn event_indicators(&mut self) -> [f64; EVENT_INDICATOR_COUNT] {
-        self.apply_motor_inputs();
+        self.apply_inputs();
         let indicator = if !self.params.ground_contact {
             1.0
         } else if self.on_ground {
@@ -91,24 +116,34 @@ impl Simulator {
         [indicator]
     }
 
-    /// One event iteration at the current time: the controller samples if one
-    /// is due, the ground takes or releases the vehicle, and the quaternion is
-    /// renormalized.
+    /// One event iteration at the current time: the controller and the IMU
+    /// sample if due, the ground takes or releases the vehicle, and the
+    /// quaternion is renormalized.
     pub fn event_update(&mut self) -> EventUpdate {
         let mut states_changed = false;
-        if self.is_controlled() && self.sample_due(self.time) {
-            // Normally exactly one sample is due. If the importer jumped over
-            // sample instants, the controller runs once, at the latest one.
-            let elapsed = ((self.time - self.start_time) / self.params.control_period).max(0.0);
-            let latest = (elapsed + SAMPLE_TOLERANCE).floor();
-            self.next_sample = self.next_sample.max(if latest < u64::MAX as f64 {
-                latest as u64
-            } else {
-                u64::MAX - 1
-            });
+        let rotors_before = self.plant.vehicle_state().rotors;
+        // Normally exactly one sample is due. If the importer jumped over
+        // sample instants, each sampled part runs once, at the latest one.
+        if self.is_controlled() && self.controller_clock.is_due(self.time) {
+            self.controller_clock.catch_up(self.time);
             self.sample(0.0);
         }
-        self.apply_motor_inputs();
+        self.apply_inputs();
+        if !self.plant.vehicle().has_motor_dynamics() {
+            let command = *self.plant.rotor_commands();
+            self.plant.set_rotor_states(&command);
+        }
+        states_changed |= self.plant.vehicle_state().rotors != rotors_before;
+        match self.imu_clock {
+            Some(clock) if clock.is_due(self.time) => {
+                if let Some(clock) = &mut self.imu_clock {
+                    clock.catch_up(self.time);
+                }
+                self.sample_imu(self.time);
+            }
+            None if !self.params.imu.is_ideal() => self.sample_imu(self.time),
+            _ => {}
+        }
         if self.params.ground_contact {
             // Touchdown: the impact is perfectly inelastic, as in Co-Simulation.
             states_changed |= !self.on_ground && self.plant.touch_down();
@@ -120,9 +155,14 @@ impl Simulator {
             self.plant.set_state_unnormalized(state);
             states_changed = true;
         }
+        let controller = self.is_controlled().then(|| self.controller_clock.next_time());
+        let imu = self.imu_clock.map(|c| c.next_time());
         EventUpdate {
             states_changed,
-            next_event_time: self.is_controlled().then(|| self.next_sample_time()),
+            next_event_time: match (controller, imu) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            },
         }
     }
 }

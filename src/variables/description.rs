@@ -73,8 +73,7 @@ fn unit_definitions() -> md::UnitDefinitions {
     let units = UNITS
         .iter()
         .map(|u| {
-            let [kg, m, s, a, k, mol, cd, rad] = u.base;
-            let base = md::BaseUnit {
+            let base_unit = u.base.map(|[kg, m, s, a, k, mol, cd, rad]| md::BaseUnit {
                 kg,
                 m,
                 s,
@@ -84,12 +83,15 @@ fn unit_definitions() -> md::UnitDefinitions {
                 cd,
                 rad,
                 ..Default::default()
+            });
+            let unit = md::Unit {
+                name: u.name.into(),
+                base_unit,
+                display_units: Vec::new(),
             };
-            u.display
-                .iter()
-                .fold(md::Unit::new(u.name, base), |unit, &(name, factor)| {
-                    unit.with_display_unit(md::DisplayUnit::new(name, factor))
-                })
+            u.display.iter().fold(unit, |unit, &(name, factor)| {
+                unit.with_display_unit(md::DisplayUnit::new(name, factor))
+            })
         })
         .collect();
     md::UnitDefinitions { units }
@@ -116,8 +118,11 @@ pub fn model_description() -> md::FmiModelDescription {
     };
     let outputs = indices_where(&|v| v.causality == Causality::Output);
     let derivatives = indices_where(&|v| v.derivative_of.is_some());
-    // Outputs and the calculated state derivatives, in index order.
-    let initial_unknowns = indices_where(&|v| v.causality == Causality::Output || v.derivative_of.is_some());
+    // Outputs, the calculated states and their derivatives, in index order.
+    let states: Vec<&str> = table.iter().filter_map(|v| v.derivative_of).collect();
+    let initial_unknowns = indices_where(&|v| {
+        v.causality == Causality::Output || v.derivative_of.is_some() || states.contains(&v.name.as_ref())
+    });
     md::FmiModelDescription {
         description: Some(
             "Hexacopter flight dynamics after Le & Nam (2015): quaternion Newton-Euler rigid body, \

@@ -262,10 +262,10 @@ impl<M> Variable<M> {
 
     /// A continuous Real local variable (a state derivative not otherwise an output).
     pub fn local(
-        name: &'static str,
+        name: impl Into<Cow<'static, str>>,
         value_reference: u32,
         unit: &'static str,
-        description: &'static str,
+        description: impl Into<Cow<'static, str>>,
         get: fn(&M) -> f64,
     ) -> Self {
         let access = Access::Real { get, set: None };
@@ -414,6 +414,14 @@ impl<M> Variable<M> {
     pub fn derivative_of(self, state: &'static str) -> Self {
         Self {
             derivative_of: Some(state),
+            ..self
+        }
+    }
+
+    /// Changes only at sample instants (a sampled output such as the IMU's).
+    pub fn discrete(self) -> Self {
+        Self {
+            variability: Variability::Discrete,
             ..self
         }
     }

@@ -3,8 +3,8 @@
 use super::Slot;
 use super::{FmuModel, Notice, Variable};
 use crate::control::ControlMode;
-use crate::model::{Severity, ROTOR_COUNT, STATE_COUNT};
-use crate::simulator::{Simulator, EVENT_INDICATOR_COUNT, LINEARIZED_OUTPUT_COUNT};
+use crate::model::{Severity, ROTOR_COUNT, VEHICLE_STATE_COUNT};
+use crate::simulator::{Simulator, EVENT_INDICATOR_COUNT, LINEARIZED_INPUT_COUNT, LINEARIZED_OUTPUT_COUNT};
 
 /// The FMU's modelIdentifier: the name of its shared library.
 pub const MODEL_IDENTIFIER: &str = "Hexacopter";
@@ -219,6 +219,110 @@ fn outputs() -> Vec<V> {
             s.inputs.z - s.state().position.z
         }),
     ]);
+    v.extend(imu_outputs());
+    v.push(V::output(
+        "airspeed",
+        66,
+        "m/s",
+        "Speed of the air relative to the vehicle, |v - wind|",
+        |s| s.airspeed(),
+    ));
+    v
+}
+
+/// The IMU's readings, body frame, held between its samples.
+fn imu_outputs() -> Vec<V> {
+    macro_rules! imu {
+        ($name:literal, $vr:expr, $unit:literal, $desc:literal, $sensor:ident, $axis:ident) => {
+            V::output($name, $vr, $unit, $desc, |s| s.imu_reading().$sensor.$axis).discrete()
+        };
+    }
+    vec![
+        imu!(
+            "accel_x",
+            60,
+            "m/s2",
+            "Accelerometer: specific force along body x (IMU sample)",
+            accel,
+            x
+        ),
+        imu!(
+            "accel_y",
+            61,
+            "m/s2",
+            "Accelerometer: specific force along body y (IMU sample)",
+            accel,
+            y
+        ),
+        imu!(
+            "accel_z",
+            62,
+            "m/s2",
+            "Accelerometer: specific force along body z, +g at rest (IMU sample)",
+            accel,
+            z
+        ),
+        imu!(
+            "gyro_x",
+            63,
+            "rad/s",
+            "Gyroscope: rate about body x (IMU sample)",
+            gyro,
+            x
+        )
+        .display("deg/s"),
+        imu!(
+            "gyro_y",
+            64,
+            "rad/s",
+            "Gyroscope: rate about body y (IMU sample)",
+            gyro,
+            y
+        )
+        .display("deg/s"),
+        imu!(
+            "gyro_z",
+            65,
+            "rad/s",
+            "Gyroscope: rate about body z (IMU sample)",
+            gyro,
+            z
+        )
+        .display("deg/s"),
+    ]
+}
+
+/// The rotor speeds as continuous states (Model Exchange) and their derivatives.
+fn motor_states() -> Vec<V> {
+    let mut v: Vec<V> = per_motor!(
+        local,
+        "motor_state",
+        70,
+        "rad/s",
+        "Rotor speed as a continuous state: motor_speed with motor dynamics on, inert (derivative 0) without",
+        |s, I| s.plant().vehicle_state().rotors[I]
+    )
+    .into();
+    macro_rules! der_motor {
+        ($k:literal) => {
+            V::local(
+                concat!("der(motor_state[", $k, "])"),
+                75 + $k,
+                "rad/s2",
+                concat!("Rotor acceleration, motor ", $k, " (first-order motor lag)"),
+                |s| s.current_derivatives()[12 + $k],
+            )
+            .derivative_of(concat!("motor_state[", $k, "]"))
+        };
+    }
+    v.extend([
+        der_motor!(1),
+        der_motor!(2),
+        der_motor!(3),
+        der_motor!(4),
+        der_motor!(5),
+        der_motor!(6),
+    ]);
     v
 }
 
@@ -292,6 +396,7 @@ fn inputs() -> Vec<V> {
         |s, rate| s.input_slopes.motor_speeds[I] = rate
     )
     .into();
+    v.extend(surroundings());
     v.extend([
         set_point!("roll_ref", 106, "rad", "Roll set point (control_mode 1)", roll).display("deg"),
         set_point!("pitch_ref", 107, "rad", "Pitch set point (control_mode 1)", pitch).display("deg"),
@@ -317,6 +422,114 @@ fn inputs() -> Vec<V> {
             "Altitude set point, earth frame (control_modes 1, 2)",
             z
         ),
+    ]);
+    v
+}
+
+/// An input of the plant's surroundings, `surroundings.$field.$axis`.
+macro_rules! surrounding {
+    ($name:literal, $vr:expr, $unit:literal, $desc:literal, $field:ident . $axis:ident) => {
+        V::input(
+            $name,
+            $vr,
+            $unit,
+            $desc,
+            |s| s.surroundings.$field.$axis,
+            |s, x| s.surroundings.$field.$axis = x,
+        )
+    };
+}
+
+fn surroundings() -> Vec<V> {
+    let mut v = vec![
+        surrounding!(
+            "wind_x",
+            112,
+            "m/s",
+            "Wind velocity x, earth frame (acts only through drag)",
+            wind.x
+        ),
+        surrounding!(
+            "wind_y",
+            113,
+            "m/s",
+            "Wind velocity y, earth frame (acts only through drag)",
+            wind.y
+        ),
+        surrounding!(
+            "wind_z",
+            114,
+            "m/s",
+            "Wind velocity z (up), earth frame (acts only through drag)",
+            wind.z
+        ),
+        surrounding!(
+            "force_ext_x",
+            115,
+            "N",
+            "External force x at the centre of gravity, earth frame",
+            force.x
+        ),
+        surrounding!(
+            "force_ext_y",
+            116,
+            "N",
+            "External force y at the centre of gravity, earth frame",
+            force.y
+        ),
+        surrounding!(
+            "force_ext_z",
+            117,
+            "N",
+            "External force z (up) at the centre of gravity, earth frame",
+            force.z
+        ),
+        surrounding!(
+            "torque_ext_x",
+            118,
+            "N.m",
+            "External torque about body x",
+            torque.x
+        ),
+        surrounding!(
+            "torque_ext_y",
+            119,
+            "N.m",
+            "External torque about body y",
+            torque.y
+        ),
+        surrounding!(
+            "torque_ext_z",
+            120,
+            "N.m",
+            "External torque about body z",
+            torque.z
+        ),
+    ];
+    macro_rules! health {
+        ($k:literal) => {
+            V::input(
+                concat!("rotor_health[", $k, "]"),
+                120 + $k,
+                "1",
+                concat!(
+                    "Health of rotor ",
+                    $k,
+                    ": fraction of its thrust, drag torque and H-force it still gives (1 intact, 0 lost)"
+                ),
+                |s| s.surroundings.health[$k - 1],
+                |s, x| s.surroundings.health[$k - 1] = x,
+            )
+            .range(0.0, 1.0)
+        };
+    }
+    v.extend([
+        health!(1),
+        health!(2),
+        health!(3),
+        health!(4),
+        health!(5),
+        health!(6),
     ]);
     v
 }
@@ -390,6 +603,36 @@ fn airframe_parameters() -> Vec<V> {
             airframe.motor_speed_max
         )
         .display("rpm"),
+        param!(
+            "motor_time_constant_up",
+            222,
+            "s",
+            "Motor lag time constant while spinning up (0 with motor_time_constant_down = 0: no motor dynamics)",
+            airframe.motor_time_constant.up
+        )
+        .at_least(0.0)
+        .display("ms"),
+        param!(
+            "motor_time_constant_down",
+            223,
+            "s",
+            "Motor lag time constant while spinning down (0 with motor_time_constant_up = 0: no motor dynamics)",
+            airframe.motor_time_constant.down
+        )
+        .at_least(0.0)
+        .display("ms"),
+        param!("Cd_x", 224, "N.s2/m2", "Quadratic body drag along body x, F = -|v_a| Cd v_a", airframe.body_drag[0])
+            .at_least(0.0),
+        param!("Cd_y", 225, "N.s2/m2", "Quadratic body drag along body y", airframe.body_drag[1]).at_least(0.0),
+        param!("Cd_z", 226, "N.s2/m2", "Quadratic body drag along body z", airframe.body_drag[2]).at_least(0.0),
+        param!(
+            "rotor_drag_coefficient",
+            227,
+            "kg/rad",
+            "Rotor drag (H-force) k_d: F_i = -k_d w_i times the in-plane air velocity at hub i",
+            airframe.rotor_drag
+        )
+        .at_least(0.0),
     ]
 }
 
@@ -407,6 +650,27 @@ fn initial_pose_and_solver() -> Vec<V> {
         param!("roll0", 213, "rad", "Initial roll angle", attitude0[0]).display("deg"),
         param!("pitch0", 214, "rad", "Initial pitch angle", attitude0[1]).display("deg"),
         param!("yaw0", 215, "rad", "Initial yaw angle", attitude0[2]).display("deg"),
+        param!("vx0", 228, "m/s", "Initial velocity x, earth frame", velocity0[0]),
+        param!("vy0", 229, "m/s", "Initial velocity y, earth frame", velocity0[1]),
+        param!(
+            "vz0",
+            230,
+            "m/s",
+            "Initial velocity z (up), earth frame",
+            velocity0[2]
+        ),
+        param!("p_start", 231, "rad/s", "Initial roll rate p, body x", rates0[0]).display("deg/s"),
+        param!("q_start", 232, "rad/s", "Initial pitch rate q, body y", rates0[1]).display("deg/s"),
+        param!("r_start", 233, "rad/s", "Initial yaw rate r, body z", rates0[2]).display("deg/s"),
+        param!(
+            "motor_speed0",
+            234,
+            "rad/s",
+            "Initial speed of every rotor, with motor dynamics on (clamped to motor_speed_max)",
+            motor_speed0
+        )
+        .at_least(0.0)
+        .display("rpm"),
         param!(
             "integrator_max_step",
             216,
@@ -426,6 +690,75 @@ fn initial_pose_and_solver() -> Vec<V> {
     ]
 }
 
+fn imu_parameters() -> Vec<V> {
+    vec![
+        param!(
+            "imu_period",
+            235,
+            "s",
+            "IMU sample period; 0: sampled at every communication point (Co-Simulation) or event (Model Exchange)",
+            imu.period
+        )
+        .range(0.0, 1.0)
+        .display("ms"),
+        param!(
+            "accel_noise_density",
+            236,
+            "m/(s2.Hz0.5)",
+            "Accelerometer white-noise density N (sample sigma N / sqrt(imu_period))",
+            imu.accel.density
+        )
+        .at_least(0.0),
+        param!(
+            "gyro_noise_density",
+            237,
+            "rad/(s.Hz0.5)",
+            "Gyroscope white-noise density N (sample sigma N / sqrt(imu_period))",
+            imu.gyro.density
+        )
+        .at_least(0.0),
+        param!(
+            "accel_bias_random_walk",
+            238,
+            "m/(s3.Hz0.5)",
+            "Accelerometer bias random walk B: the bias variance grows as B^2 t",
+            imu.accel.bias_random_walk
+        )
+        .at_least(0.0),
+        param!(
+            "gyro_bias_random_walk",
+            239,
+            "rad/(s2.Hz0.5)",
+            "Gyroscope bias random walk B: the bias variance grows as B^2 t",
+            imu.gyro.bias_random_walk
+        )
+        .at_least(0.0),
+        param!(
+            "accel_turn_on_bias",
+            240,
+            "m/s2",
+            "Standard deviation of the accelerometer's constant turn-on bias, drawn per axis at initialization",
+            imu.accel.turn_on_bias
+        )
+        .at_least(0.0),
+        param!(
+            "gyro_turn_on_bias",
+            241,
+            "rad/s",
+            "Standard deviation of the gyroscope's constant turn-on bias, drawn per axis at initialization",
+            imu.gyro.turn_on_bias
+        )
+        .at_least(0.0),
+        V::integer_parameter(
+            "seed",
+            1,
+            "Seed of the IMU noise: the same seed gives the same noise, bit for bit",
+            |s| s.params.imu.seed as u32 as i32,
+            |s, k| s.params.imu.seed = k as u32 as u64,
+        ),
+    ]
+}
+
 fn controller_parameters() -> Vec<V> {
     vec![
         V::integer_parameter(
@@ -437,6 +770,13 @@ fn controller_parameters() -> Vec<V> {
             |s, m| s.params.control_mode = ControlMode::try_from(m).unwrap_or_default(),
         )
         .range(0.0, 2.0),
+        V::boolean_parameter(
+            "fault_detection",
+            1,
+            "The internal controller knows rotor_health (perfect fault detection) and allocates around a lost rotor",
+            |s| s.params.fault_detection,
+            |s, b| s.params.fault_detection = b,
+        ),
         param!("control_period", 217, "s", "Controller sample period", control_period)
         .range(1e-5, 1.0)
         .display("ms"),
@@ -476,9 +816,47 @@ fn controller_parameters() -> Vec<V> {
     ]
 }
 
-/// The continuous states by name, in the order of `RigidBodyState::to_array`.
-const STATES: [&str; STATE_COUNT] = [
-    "x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "p", "q", "r",
+/// The continuous states by name, in the order of `VehicleState::to_array`.
+const STATES: [&str; VEHICLE_STATE_COUNT] = [
+    "x",
+    "y",
+    "z",
+    "vx",
+    "vy",
+    "vz",
+    "q0",
+    "q1",
+    "q2",
+    "q3",
+    "p",
+    "q",
+    "r",
+    "motor_state[1]",
+    "motor_state[2]",
+    "motor_state[3]",
+    "motor_state[4]",
+    "motor_state[5]",
+    "motor_state[6]",
+];
+
+/// The linearized inputs besides the rotor commands, in the order of
+/// `Simulator::directional_derivative`.
+const LINEARIZED_SURROUNDINGS: [&str; 15] = [
+    "wind_x",
+    "wind_y",
+    "wind_z",
+    "force_ext_x",
+    "force_ext_y",
+    "force_ext_z",
+    "torque_ext_x",
+    "torque_ext_y",
+    "torque_ext_z",
+    "rotor_health[1]",
+    "rotor_health[2]",
+    "rotor_health[3]",
+    "rotor_health[4]",
+    "rotor_health[5]",
+    "rotor_health[6]",
 ];
 
 /// The linearized outputs by name, in the order of `Simulator::directional_derivative`.
@@ -514,6 +892,12 @@ fn slot_of(name: &str) -> Option<Slot> {
     if let Some(k) = LINEARIZED_OUTPUTS.iter().position(|s| *s == name) {
         return Some(Slot::Output(k));
     }
+    if name == "airspeed" {
+        return Some(Slot::Output(LINEARIZED_OUTPUTS.len() + ROTOR_COUNT));
+    }
+    if let Some(k) = LINEARIZED_SURROUNDINGS.iter().position(|s| *s == name) {
+        return Some(Slot::Input(ROTOR_COUNT + k));
+    }
     motor("motor_speed[")
         .map(|i| Slot::Output(LINEARIZED_OUTPUTS.len() + i))
         .or_else(|| motor("motor_speed_cmd[").map(Slot::Input))
@@ -524,9 +908,11 @@ impl FmuModel for Simulator {
         [
             outputs(),
             state_derivatives(),
+            motor_states(),
             inputs(),
             airframe_parameters(),
             initial_pose_and_solver(),
+            imu_parameters(),
             controller_parameters(),
         ]
         .into_iter()
@@ -557,7 +943,7 @@ impl FmuModel for Simulator {
         Simulator::time(self)
     }
 
-    const STATE_COUNT: usize = STATE_COUNT;
+    const STATE_COUNT: usize = VEHICLE_STATE_COUNT;
     const EVENT_INDICATOR_COUNT: usize = EVENT_INDICATOR_COUNT;
 
     fn set_time(&mut self, time: f64) {
@@ -569,7 +955,7 @@ impl FmuModel for Simulator {
     }
 
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String> {
-        let x: &[f64; STATE_COUNT] = x.try_into().expect("the boundary checks the length");
+        let x: &[f64; VEHICLE_STATE_COUNT] = x.try_into().expect("the boundary checks the length");
         Simulator::set_continuous_states(self, x).map_err(|e| e.to_string())
     }
 
@@ -585,7 +971,7 @@ impl FmuModel for Simulator {
         z.copy_from_slice(&Simulator::event_indicators(self));
     }
 
-    const LINEARIZED_INPUT_COUNT: usize = ROTOR_COUNT;
+    const LINEARIZED_INPUT_COUNT: usize = LINEARIZED_INPUT_COUNT;
     const LINEARIZED_OUTPUT_COUNT: usize = LINEARIZED_OUTPUT_COUNT;
 
     fn directional_derivative(

@@ -6,8 +6,10 @@
 pub struct UnitDef {
     /// Unit name as used in the variables' `unit` attribute.
     pub name: &'static str,
-    /// Exponents of kg, m, s, A, K, mol, cd, rad.
-    pub base: [i32; 8],
+    /// Exponents of kg, m, s, A, K, mol, cd, rad; None for a unit whose
+    /// exponents are not integers (the noise densities, per sqrt(Hz)), which
+    /// FMI's BaseUnit cannot express.
+    pub base: Option<[i32; 8]>,
     /// Display units: (name, factor).
     pub display: &'static [(&'static str, f64)],
 }
@@ -21,107 +23,137 @@ const RAD_S_SQ_PER_RPM_SQ: f64 = 1.0 / (RPM_PER_RAD_S * RPM_PER_RAD_S);
 pub const UNITS: &[UnitDef] = &[
     UnitDef {
         name: "1",
-        base: [0; 8],
+        base: Some([0; 8]),
         display: &[],
     },
     UnitDef {
         name: "s",
-        base: [0, 0, 1, 0, 0, 0, 0, 0],
+        base: Some([0, 0, 1, 0, 0, 0, 0, 0]),
         display: &[("ms", 1e3)],
     },
     UnitDef {
         name: "m",
-        base: [0, 1, 0, 0, 0, 0, 0, 0],
+        base: Some([0, 1, 0, 0, 0, 0, 0, 0]),
         display: &[],
     },
     UnitDef {
         name: "m/s",
-        base: [0, 1, -1, 0, 0, 0, 0, 0],
+        base: Some([0, 1, -1, 0, 0, 0, 0, 0]),
         display: &[],
     },
     UnitDef {
         name: "m/s2",
-        base: [0, 1, -2, 0, 0, 0, 0, 0],
+        base: Some([0, 1, -2, 0, 0, 0, 0, 0]),
         display: &[],
     },
     UnitDef {
         name: "kg",
-        base: [1, 0, 0, 0, 0, 0, 0, 0],
+        base: Some([1, 0, 0, 0, 0, 0, 0, 0]),
         display: &[],
     },
     UnitDef {
         name: "kg.m2",
-        base: [1, 2, 0, 0, 0, 0, 0, 0],
+        base: Some([1, 2, 0, 0, 0, 0, 0, 0]),
         display: &[],
     },
     UnitDef {
         name: "N",
-        base: [1, 1, -2, 0, 0, 0, 0, 0],
+        base: Some([1, 1, -2, 0, 0, 0, 0, 0]),
         display: &[],
     },
     UnitDef {
         name: "N.m",
-        base: [1, 2, -2, 0, 0, 0, 0, 0],
+        base: Some([1, 2, -2, 0, 0, 0, 0, 0]),
         display: &[],
     },
     UnitDef {
         name: "rad",
-        base: [0, 0, 0, 0, 0, 0, 0, 1],
+        base: Some([0, 0, 0, 0, 0, 0, 0, 1]),
         display: &[("deg", DEG_PER_RAD)],
     },
     UnitDef {
         name: "rad/s",
-        base: [0, 0, -1, 0, 0, 0, 0, 1],
+        base: Some([0, 0, -1, 0, 0, 0, 0, 1]),
         display: &[("rpm", RPM_PER_RAD_S), ("deg/s", DEG_PER_RAD)],
     },
     UnitDef {
         name: "N.s2/rad2",
-        base: [1, 1, 0, 0, 0, 0, 0, -2],
+        base: Some([1, 1, 0, 0, 0, 0, 0, -2]),
         display: &[("N/rpm2", RAD_S_SQ_PER_RPM_SQ)],
     },
     UnitDef {
         name: "N.m.s2/rad2",
-        base: [1, 2, 0, 0, 0, 0, 0, -2],
+        base: Some([1, 2, 0, 0, 0, 0, 0, -2]),
         display: &[("N.m/rpm2", RAD_S_SQ_PER_RPM_SQ)],
     },
     UnitDef {
         name: "1/s",
-        base: [0, 0, -1, 0, 0, 0, 0, 0],
+        base: Some([0, 0, -1, 0, 0, 0, 0, 0]),
         display: &[],
     },
     UnitDef {
         name: "rad/s2",
-        base: [0, 0, -2, 0, 0, 0, 0, 1],
+        base: Some([0, 0, -2, 0, 0, 0, 0, 1]),
         display: &[("deg/s2", DEG_PER_RAD)],
     },
     UnitDef {
         name: "1/s2",
-        base: [0, 0, -2, 0, 0, 0, 0, 0],
+        base: Some([0, 0, -2, 0, 0, 0, 0, 0]),
         display: &[],
     },
     UnitDef {
         name: "N.m/rad",
-        base: [1, 2, -2, 0, 0, 0, 0, -1],
+        base: Some([1, 2, -2, 0, 0, 0, 0, -1]),
         display: &[],
     },
     UnitDef {
         name: "N.m/(rad.s)",
-        base: [1, 2, -3, 0, 0, 0, 0, -1],
+        base: Some([1, 2, -3, 0, 0, 0, 0, -1]),
         display: &[],
     },
     UnitDef {
         name: "N.m.s/rad",
-        base: [1, 2, -1, 0, 0, 0, 0, -1],
+        base: Some([1, 2, -1, 0, 0, 0, 0, -1]),
         display: &[],
     },
     UnitDef {
         name: "rad.s/m",
-        base: [0, -1, 1, 0, 0, 0, 0, 1],
+        base: Some([0, -1, 1, 0, 0, 0, 0, 1]),
         display: &[],
     },
     UnitDef {
         name: "rad.s2/m",
-        base: [0, -1, 2, 0, 0, 0, 0, 1],
+        base: Some([0, -1, 2, 0, 0, 0, 0, 1]),
+        display: &[],
+    },
+    UnitDef {
+        name: "N.s2/m2",
+        base: Some([1, -1, 0, 0, 0, 0, 0, 0]),
+        display: &[],
+    },
+    UnitDef {
+        name: "kg/rad",
+        base: Some([1, 0, 0, 0, 0, 0, 0, -1]),
+        display: &[],
+    },
+    UnitDef {
+        name: "m/(s2.Hz0.5)",
+        base: None,
+        display: &[],
+    },
+    UnitDef {
+        name: "m/(s3.Hz0.5)",
+        base: None,
+        display: &[],
+    },
+    UnitDef {
+        name: "rad/(s.Hz0.5)",
+        base: None,
+        display: &[],
+    },
+    UnitDef {
+        name: "rad/(s2.Hz0.5)",
+        base: None,
         display: &[],
     },
 ];

@@ -100,7 +100,7 @@ static void expect(const char *what, fmi2Status status, unsigned allowed) {
 static const fmi2ValueReference VR_Z = 3, VR_VZ = 6, VR_DER_VZ = 42, VR_Z0 = 212, VR_MASS = 200;
 static const fmi2ValueReference VR_CMD[6] = {100, 101, 102, 103, 104, 105};
 static const fmi2ValueReference VR_Z_REF = 111, VR_CONTROL_MODE = 0, VR_GROUND = 0;
-#define NX 13
+#define NX 19
 #define NZ 1
 
 static fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};

@@ -13,11 +13,20 @@ from conftest import ROOT
 sys.path.insert(0, str(ROOT / "scripts"))
 from linearize import hover_linearization  # noqa: E402
 
-STATES = ["x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "p", "q", "r"]
+MOTORS = range(1, 7)
+STATES = ["x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "p", "q", "r"] + [f"motor_state[{i}]" for i in MOTORS]
 DERIVATIVES = ["vx", "vy", "vz", "der(vx)", "der(vy)", "der(vz)", "der(q0)", "der(q1)", "der(q2)", "der(q3)",
-               "der(p)", "der(q)", "der(r)"]
-INPUTS = [f"motor_speed_cmd[{i}]" for i in range(1, 7)]
-OUTPUTS = ["roll", "pitch", "yaw", "thrust", "torque_roll", "torque_pitch", "torque_yaw"]
+               "der(p)", "der(q)", "der(r)"] + [f"der(motor_state[{i}])" for i in MOTORS]
+NX = len(STATES)
+INPUTS = ([f"motor_speed_cmd[{i}]" for i in MOTORS] + ["wind_x", "wind_y", "wind_z"]
+          + [f"force_ext_{a}" for a in "xyz"] + [f"torque_ext_{a}" for a in "xyz"]
+          + [f"rotor_health[{i}]" for i in MOTORS])
+OUTPUTS = (["roll", "pitch", "yaw", "thrust", "torque_roll", "torque_pitch", "torque_yaw", "airspeed"]
+           + [f"motor_speed[{i}]" for i in MOTORS])
+# Every effect beyond the paper on, for the second configuration: motor lag,
+# body and rotor drag (the inputs then bring wind, force, torque and health).
+EXTRAS = {"motor_time_constant_up": 0.0125, "motor_time_constant_down": 0.025, "Cd_x": 0.3, "Cd_y": 0.4,
+          "Cd_z": 0.6, "rotor_drag_coefficient": 8e-4}
 
 
 @pytest.fixture(scope="module")
@@ -35,23 +44,26 @@ def test_hover_structure(hover, starts):
     # and a small roll phi is dq1 = phi/2: d(ay)/d(roll) = -g.
     assert 0.5 * A[i["vy"], i["q1"]] == pytest.approx(-g, rel=1e-12)
     np.testing.assert_array_equal(A[:3, 3:6], np.eye(3))  # d(xi)/dt = v
-    np.testing.assert_allclose(A[i["q1"]:i["q3"] + 1, i["p"]:], 0.5 * np.eye(3), rtol=1e-15)  # S(identity)
+    np.testing.assert_allclose(A[i["q1"]:i["q3"] + 1, i["p"]:i["r"] + 1], 0.5 * np.eye(3), rtol=1e-15)  # S(identity)
     assert np.all(A[:, :3] == 0)  # nothing depends on position
     w_h = np.sqrt(starts["mass"] * g / (6 * starts["C_T"]))
     np.testing.assert_allclose(B[i["vz"]], 2 * starts["C_T"] * w_h / starts["mass"], rtol=1e-12)
     # Roll torque per eq. (18): motors 1-3 negative, 4-6 positive, 2 and 5 twice as strong.
     roll = B[i["p"]] * starts["Jxx"] / (2 * w_h * starts["C_T"] * starts["arm_length"])
     np.testing.assert_allclose(roll, [-0.5, -1, -0.5, 0.5, 1, 0.5], atol=1e-12)
+    # Without motor dynamics the rotor states are inert: zero rows and columns.
+    assert np.all(A[13:] == 0) and np.all(A[:, 13:] == 0) and np.all(B[13:] == 0)
 
 
-@pytest.fixture
-def me_instance(model_description, unzipped, vrs):
+@pytest.fixture(params=["paper", "extras"])
+def me_instance(request, model_description, unzipped, vrs):
     fmu = FMU2Model(guid=model_description.guid, unzipDirectory=unzipped,
                     modelIdentifier=model_description.modelExchange.modelIdentifier, instanceName="jacobian")
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
-    fmu.setReal([vrs["z0"]], [50.0])
+    parameters = {"z0": 50.0} | (EXTRAS if request.param == "extras" else {})
+    fmu.setReal([vrs[n] for n in parameters], list(parameters.values()))
     fmu.exitInitializationMode()
     fmu.newDiscreteStates()
     fmu.enterContinuousTimeMode()
@@ -61,41 +73,52 @@ def me_instance(model_description, unzipped, vrs):
 
 
 def random_point(rng):
+    """States and inputs away from the non-smooth places: the rotor states at
+    least 20 rad/s from their commands (where the lag switches its time
+    constant), the air speed at least a few m/s."""
     q = rng.normal(size=4)
     q /= np.linalg.norm(q)
-    x = np.concatenate([rng.uniform(-5, 5, 2), [50.0], rng.uniform(-3, 3, 3), q, rng.uniform(-3, 3, 3)])
-    return x, rng.uniform(150, 400, 6)
+    w = rng.uniform(150, 400, 6)
+    rotors = w + rng.choice([-1, 1], 6) * rng.uniform(20, 60, 6)
+    x = np.concatenate([rng.uniform(-5, 5, 2), [50.0], rng.uniform(-3, 3, 3), q, rng.uniform(-3, 3, 3), rotors])
+    u = np.concatenate([w, rng.uniform(4, 8, 3), rng.uniform(-20, 20, 3), rng.uniform(-1, 1, 3),
+                        rng.uniform(0.3, 0.9, 6)])
+    return x, u
 
 
 @pytest.mark.parametrize("seed", range(5))
 def test_agrees_with_central_differences(me_instance, vrs, seed):
+    """Every column (19 states, 21 inputs) of the derivatives' and outputs'
+    Jacobian, in the paper's model and with every extra on."""
     fmu = me_instance
     rng = np.random.default_rng(seed)
-    x, w = random_point(rng)
-    fmu.setReal([vrs[n] for n in INPUTS], list(w))
+    x, u = random_point(rng)
 
-    def f(x_, w_):
-        fmu.setContinuousStates((ctypes.c_double * 13)(*x_), 13)
-        fmu.setReal([vrs[n] for n in INPUTS], list(w_))
-        dx = (ctypes.c_double * 13)()
-        fmu.getDerivatives(dx, 13)
+    def f(x_, u_):
+        fmu.setContinuousStates((ctypes.c_double * NX)(*x_), NX)
+        fmu.setReal([vrs[n] for n in INPUTS], list(u_))
+        dx = (ctypes.c_double * NX)()
+        fmu.getDerivatives(dx, NX)
         return np.array(dx), np.array(fmu.getReal([vrs[n] for n in OUTPUTS]))
 
     def exact(known):
-        f(x, w)
+        f(x, u)
         unknowns = [vrs[n] for n in DERIVATIVES + OUTPUTS]
         column = np.array(fmu.getDirectionalDerivative(unknowns, [vrs[known]], [1.0]))
-        return column[:13], column[13:]
+        return column[:NX], column[NX:]
 
+    point = np.concatenate([x, u])
     for j, known in enumerate(STATES + INPUTS):
-        h = 1e-6 * max(1.0, abs((list(x) + list(w))[j]))
-        dx, dw = np.zeros(13), np.zeros(6)
-        (dx if j < 13 else dw)[j % 13 if j < 13 else j - 13] = h
-        (fp, yp), (fm, ym) = f(x + dx, w + dw), f(x - dx, w - dw)
+        h = 1e-6 * max(1.0, abs(point[j]))
+        step = np.zeros(len(point))
+        step[j] = h
+        (fp, yp), (fm, ym) = f(x + step[:NX], u + step[NX:]), f(x - step[:NX], u - step[NX:])
         fd_f, fd_y = (fp - fm) / (2 * h), (yp - ym) / (2 * h)
         ex_f, ex_y = exact(known)
-        # The dynamics are quadratic in every variable, so central differences
-        # have no truncation error; rounding leaves ~1e-10 of the column's scale.
+        # The paper's dynamics are quadratic in every variable, so central
+        # differences have no truncation error there; drag (|v| v) adds one of
+        # order h^2 times its third derivative, far below the rounding, which
+        # leaves ~1e-10 of the column's scale.
         assert np.linalg.norm(ex_f - fd_f) <= 1e-6 * max(1.0, np.linalg.norm(ex_f)), known
         assert np.linalg.norm(ex_y - fd_y) <= 1e-6 * max(1.0, np.linalg.norm(ex_y)), known
 

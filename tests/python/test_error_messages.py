@@ -23,7 +23,7 @@ from conftest import LOGGER_WITH_ONE_VARARG
 
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 ME, CS = 0, 1
-NX, NZ = 13, 1
+NX, NZ = 19, 1
 
 P = c_void_p
 VRS, INTS, REALS = POINTER(c_uint), POINTER(c_int), POINTER(c_double)
@@ -208,11 +208,11 @@ def cs(make, vrs):
 # ---------------------------------------------------------------- Model Exchange arguments
 
 @pytest.mark.parametrize("function,n,length", [
-    ("fmi2GetDerivatives", 12, "nx = 12, but the model has 13"),
-    ("fmi2GetDerivatives", 14, "nx = 14, but the model has 13"),
-    ("fmi2GetContinuousStates", 1, "nx = 1, but the model has 13"),
-    ("fmi2GetNominalsOfContinuousStates", 26, "nx = 26, but the model has 13"),
-    ("fmi2SetContinuousStates", 12, "nx = 12, but the model has 13"),
+    ("fmi2GetDerivatives", 18, "nx = 18, but the model has 19"),
+    ("fmi2GetDerivatives", 20, "nx = 20, but the model has 19"),
+    ("fmi2GetContinuousStates", 1, "nx = 1, but the model has 19"),
+    ("fmi2GetNominalsOfContinuousStates", 38, "nx = 38, but the model has 19"),
+    ("fmi2SetContinuousStates", 18, "nx = 18, but the model has 19"),
     ("fmi2GetEventIndicators", 2, "ni = 2, but the model has 1"),
 ])
 def test_wrong_number_of_states_or_indicators(ct, function, n, length):

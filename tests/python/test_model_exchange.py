@@ -62,7 +62,8 @@ def test_validation_with_both_interfaces(model_description):
     assert model_description.modelExchange is not None and model_description.coSimulation is not None
     assert model_description.modelExchange.modelIdentifier == model_description.coSimulation.modelIdentifier
     states = [d.variable.derivative.name for d in model_description.derivatives]
-    assert states == ["x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "p", "q", "r"]
+    assert states == ["x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "p", "q", "r"] + [
+        f"motor_state[{i}]" for i in range(1, 7)]
     assert model_description.numberOfEventIndicators == 1
 
 

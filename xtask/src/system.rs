@@ -56,7 +56,10 @@ pub fn ensure(tools: &[Tool]) -> Result<(), String> {
         .args(&packages)
         .env("DEBIAN_FRONTEND", "noninteractive"))?;
     match missing.iter().find(|t| !on_path(t.program)) {
-        Some(t) => Err(format!("{} is still missing after installing {}", t.program, t.package)),
+        Some(t) => Err(format!(
+            "{} is still missing after installing {}",
+            t.program, t.package
+        )),
         None => Ok(()),
     }
 }

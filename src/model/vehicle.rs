@@ -1,0 +1,265 @@
+//! The whole vehicle as one ODE: the rigid body of the paper, the motors'
+//! lag, rotor health, drag in the wind and external loads (the effects beyond
+//! the paper, each off by default).
+//!
+//! The state has 19 components: the 13 of [`RigidBodyState`] and the six
+//! rotor speeds. Everything is generic over the scalar, so that the same code
+//! gives the plant's `f64` trajectory and, on dual numbers, the exact
+//! Jacobians of [`super::jacobian`].
+//!
+//! Equations (the paper's, plus):
+//! - motors: `dw_i/dt = (c_i - w_i) / tau`, `tau = tau_up` where `c_i > w_i`,
+//!   else `tau_down`; without motor dynamics `w_i = c_i` and `dw_i/dt = 0`;
+//! - rotor i with health `eta_i`: thrust `eta_i C_T w_i^2`, drag torque
+//!   `-s_i eta_i C_tau w_i^2` (so the wrench is `A (eta_i w_i^2)`, eqs. 17-21);
+//!   its angular momentum `J_r s_i w_i` does not depend on the health;
+//! - air velocity in body axes `v_a = Q(q)^T (v - wind)`; body drag
+//!   `-|v_a| diag(Cd) v_a`; rotor drag at hub `r_i`:
+//!   `F_i = -k_d eta_i w_i (v_i,x, v_i,y, 0)` with `v_i = v_a + nu x r_i`, and
+//!   its moment `r_i x F_i`;
+//! - `m dv/dt = G + Q(q) ([0, 0, T] + F_body + sum F_i) + F_ext`;
+//!   `J dnu/dt = tau + sum r_i x F_i + tau_ext - nu x (J nu) - nu x h - dh/dt`.
+
+use nalgebra::{convert, RealField, SMatrix, SVector, Scalar, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::integrator::OdeState;
+use super::params::{Airframe, MotorLag};
+use super::rigid_body::{self, rotation_matrix, Loads, MassProperties, RigidBodyState};
+use super::rotors::{Allocation, Rotor, ROTOR_COUNT};
+
+/// Number of scalar states of the vehicle: 13 rigid-body states and six rotor speeds.
+pub const VEHICLE_STATE_COUNT: usize = 13 + ROTOR_COUNT;
+
+/// The vehicle's continuous state in scalar `T`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct VehicleState<T: Scalar = f64> {
+    /// Position, velocity, attitude, body rates.
+    pub body: RigidBodyState<T>,
+    /// Rotor speeds w_i (rad/s), motor i + 1 at index i. Without motor
+    /// dynamics they are the clamped commands.
+    pub rotors: [T; ROTOR_COUNT],
+}
+
+impl<T: RealField + Copy> VehicleState<T> {
+    /// The states in the order x, y, z, vx, vy, vz, q0, q1, q2, q3, p, q, r,
+    /// w_1 .. w_6 (the row and column order of the Jacobians).
+    pub fn to_array(&self) -> [T; VEHICLE_STATE_COUNT] {
+        let body = self.body.to_array();
+        std::array::from_fn(|k| if k < 13 { body[k] } else { self.rotors[k - 13] })
+    }
+
+    /// Inverse of [`Self::to_array`].
+    pub fn from_array(a: &[T; VEHICLE_STATE_COUNT]) -> Self {
+        Self {
+            body: RigidBodyState::from_array(&std::array::from_fn(|k| a[k])),
+            rotors: std::array::from_fn(|i| a[13 + i]),
+        }
+    }
+}
+
+impl OdeState for VehicleState {
+    fn add_scaled(&self, k: &Self, h: f64) -> Self {
+        Self {
+            body: self.body.add_scaled(&k.body, h),
+            rotors: std::array::from_fn(|i| self.rotors[i] + k.rotors[i] * h),
+        }
+    }
+}
+
+/// What acts on the vehicle from outside, in scalar `T`: the inputs of the
+/// plant besides the rotor commands.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Surroundings<T: Scalar = f64> {
+    /// Wind velocity in the earth frame (m/s). Acts only through drag.
+    pub wind: Vector3<T>,
+    /// External force at the centre of gravity, earth frame (N).
+    pub force: Vector3<T>,
+    /// External torque, body frame (N m).
+    pub torque: Vector3<T>,
+    /// Rotor health eta_i in [0, 1]: the fraction of thrust, drag torque and
+    /// H-force that rotor i + 1 still produces (1: intact, 0: propeller lost).
+    pub health: [T; ROTOR_COUNT],
+}
+
+impl Default for Surroundings {
+    fn default() -> Self {
+        Self {
+            wind: Vector3::zeros(),
+            force: Vector3::zeros(),
+            torque: Vector3::zeros(),
+            health: [1.0; ROTOR_COUNT],
+        }
+    }
+}
+
+impl Surroundings {
+    /// Whether the external force or torque is non-zero (the wind acts only
+    /// with drag, the health through the wrench).
+    pub fn has_external_loads(&self) -> bool {
+        self.force != Vector3::zeros() || self.torque != Vector3::zeros()
+    }
+
+    /// The same numbers in scalar `T`, with zero tangents.
+    pub fn cast<T: RealField + Copy>(&self) -> Surroundings<T> {
+        Surroundings {
+            wind: self.wind.map(convert),
+            force: self.force.map(convert),
+            torque: self.torque.map(convert),
+            health: self.health.map(convert),
+        }
+    }
+}
+
+/// The constant data of the vehicle's ODE: mass properties, rotor geometry,
+/// coefficients. Built once from an [`Airframe`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Vehicle {
+    /// Mass, principal inertia and gravity.
+    pub body: MassProperties,
+    /// The 4x6 map from squared rotor speeds to the wrench, and the spins.
+    pub allocation: Allocation,
+    /// Rotor hub positions r_i in the body frame (m), one column per rotor.
+    pub hubs: SMatrix<f64, 3, ROTOR_COUNT>,
+    /// Rotor inertia J_r (kg m^2).
+    pub rotor_inertia: f64,
+    /// Motor time constants (s).
+    pub lag: MotorLag,
+    /// Body drag coefficients (Cd_x, Cd_y, Cd_z), N/(m/s)^2.
+    pub body_drag: Vector3<f64>,
+    /// Rotor drag coefficient k_d (kg/rad).
+    pub rotor_drag: f64,
+}
+
+impl Vehicle {
+    /// The vehicle of `airframe` with the rotor layout `rotors`.
+    pub fn new(airframe: &Airframe, rotors: &[Rotor; ROTOR_COUNT]) -> Self {
+        let hubs = SMatrix::<f64, 3, ROTOR_COUNT>::from_fn(|row, i| {
+            let (sin_a, cos_a) = rotors[i].azimuth_deg.to_radians().sin_cos();
+            airframe.arm_length * [cos_a, sin_a, 0.0][row]
+        });
+        Self {
+            body: MassProperties {
+                mass: airframe.mass,
+                inertia: Vector3::from(airframe.inertia),
+                g: airframe.g,
+            },
+            allocation: Allocation::new(rotors, airframe.arm_length, airframe.c_t, airframe.c_tau),
+            hubs,
+            rotor_inertia: airframe.rotor_inertia,
+            lag: airframe.motor_time_constant,
+            body_drag: Vector3::from(airframe.body_drag),
+            rotor_drag: airframe.rotor_drag,
+        }
+    }
+
+    /// Whether the rotor speeds lag behind the commands (six more states).
+    pub fn has_motor_dynamics(&self) -> bool {
+        self.lag.is_on()
+    }
+
+    /// Whether the air acts on the vehicle.
+    pub fn has_drag(&self) -> bool {
+        self.body_drag != Vector3::zeros() || self.rotor_drag != 0.0
+    }
+
+    /// Whether the loads depend on the state within a step (drag, or rotor
+    /// speeds that are states): then they are computed at every evaluation,
+    /// otherwise once per command.
+    pub fn loads_vary_with_state(&self) -> bool {
+        self.has_motor_dynamics() || self.has_drag()
+    }
+
+    /// The rotor speeds that act and their rates: with motor dynamics the
+    /// states and the lag; without, the commands and zero.
+    pub fn rotor_speeds_and_rates<T: RealField + Copy>(
+        &self,
+        rotors: &[T; ROTOR_COUNT],
+        command: &[T; ROTOR_COUNT],
+    ) -> ([T; ROTOR_COUNT], [T; ROTOR_COUNT]) {
+        if !self.has_motor_dynamics() {
+            return (*command, [T::zero(); ROTOR_COUNT]);
+        }
+        let (up, down): (T, T) = (convert(self.lag.up), convert(self.lag.down));
+        let rates = std::array::from_fn(|i| {
+            let (c, w) = (command[i], rotors[i]);
+            (c - w) / if c > w { up } else { down }
+        });
+        (*rotors, rates)
+    }
+
+    /// Thrust (N) and torques (N m) of the rotors at speeds `w` (rad/s) with
+    /// health `eta`: `A (eta_i w_i^2)`, eqs. (17)-(21). For f64, `convert`
+    /// is the identity and 1.0 * w^2 = w^2, so intact rotors give the
+    /// paper's bits.
+    pub fn rotor_wrench<T: RealField + Copy>(
+        &self,
+        w: &[T; ROTOR_COUNT],
+        eta: &[T; ROTOR_COUNT],
+    ) -> (T, Vector3<T>) {
+        let matrix = self.allocation.matrix.map(convert::<f64, T>);
+        let weighted = SVector::<T, ROTOR_COUNT>::from_fn(|i, _| eta[i] * (w[i] * w[i]));
+        let u = matrix * weighted;
+        (u[0], Vector3::new(u[1], u[2], u[3]))
+    }
+
+    /// Everything that acts on the body at rigid-body state `s` with rotor
+    /// speeds `w` (rad/s) changing at `w_rate` (rad/s^2), in `surroundings`.
+    pub fn loads<T: RealField + Copy>(
+        &self,
+        s: &RigidBodyState<T>,
+        w: &[T; ROTOR_COUNT],
+        w_rate: &[T; ROTOR_COUNT],
+        surroundings: &Surroundings<T>,
+    ) -> Loads<T> {
+        let eta = &surroundings.health;
+        let (thrust, torque) = self.rotor_wrench(w, eta);
+        let spin = |i: usize| convert::<f64, T>(self.allocation.spins[i]);
+        let j_r: T = convert(self.rotor_inertia);
+        let rotor_momentum = j_r * (0..ROTOR_COUNT).fold(T::zero(), |sum, i| sum + spin(i) * w[i]);
+        let mut loads = Loads::paper(thrust, torque, rotor_momentum);
+        let external = surroundings.force != Vector3::zeros() || surroundings.torque != Vector3::zeros();
+        if !(self.loads_vary_with_state() || external) {
+            return loads;
+        }
+        loads.extras = true;
+        loads.rotor_momentum_rate =
+            j_r * (0..ROTOR_COUNT).fold(T::zero(), |sum, i| sum + spin(i) * w_rate[i]);
+        loads.force_earth = surroundings.force;
+        loads.torque += surroundings.torque;
+        if self.has_drag() {
+            let air = rotation_matrix(&s.attitude).transpose() * (s.velocity - surroundings.wind);
+            let cd = self.body_drag.map(convert::<f64, T>);
+            let mut force = -air.component_mul(&cd) * air.norm();
+            let k_d: T = convert(self.rotor_drag);
+            if self.rotor_drag != 0.0 {
+                for i in 0..ROTOR_COUNT {
+                    let hub = self.hubs.column(i).map(convert::<f64, T>);
+                    let local = air + s.rates.cross(&hub);
+                    let scale = -k_d * eta[i] * w[i];
+                    let h_force = Vector3::new(local.x * scale, local.y * scale, T::zero());
+                    force += h_force;
+                    loads.torque += hub.cross(&h_force);
+                }
+            }
+            loads.force_body = force;
+        }
+        loads
+    }
+
+    /// The time derivative of the whole state under the clamped rotor
+    /// commands `command` (rad/s), ignoring the ground.
+    pub fn derivative<T: RealField + Copy>(
+        &self,
+        s: &VehicleState<T>,
+        command: &[T; ROTOR_COUNT],
+        surroundings: &Surroundings<T>,
+    ) -> VehicleState<T> {
+        let (w, w_rate) = self.rotor_speeds_and_rates(&s.rotors, command);
+        let loads = self.loads(&s.body, &w, &w_rate, surroundings);
+        VehicleState {
+            body: rigid_body::derivative(&self.body.cast(), &loads, &s.body),
+            rotors: w_rate,
+        }
+    }
+}
