@@ -322,7 +322,7 @@ impl Simulator {
     /// modes 1 and 2 the controller runs at every sample instant in
     /// [time, time + h) and its rotor speeds are held until the next one, so
     /// the trajectory does not depend on how the caller splits time into
-    /// steps. The IMU samples at its own instants in [time, time + h), or at
+    /// steps. The IMU samples at its own instants in (time, time + h], or at
     /// the end of the step when it has no period. A refused step changes nothing.
     pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
         let end = time + h;
@@ -385,7 +385,13 @@ impl Simulator {
             }
         }
         self.time = end;
-        if self.imu_clock.is_none() && !self.params.imu.is_ideal() {
+        // The IMU's instant at the step's end is served now, from the state it
+        // measures (the controller's waits for the next step's inputs).
+        let imu_due = match self.imu_clock {
+            Some(clock) => clock.is_due(end),
+            None => !self.params.imu.is_ideal(),
+        };
+        if imu_due {
             self.sample_imu(end);
         }
         self.on_ground = self.params.ground_contact && self.plant.is_held_by_ground();

@@ -52,7 +52,9 @@ pub struct Allocated {
     /// Factor in [0, 1] by which the produced roll and pitch torques are the
     /// requested ones (1: exact; 0 for an infinite request).
     pub roll_pitch_scale: f64,
-    /// Factor in [0, 1] by which the produced yaw torque is the requested one.
+    /// Factor by which the produced yaw torque is the requested one: in
+    /// [0, 1], except in a degraded allocation (a lost rotor), where yaw is
+    /// free and may even have the other sign.
     pub yaw_scale: f64,
 }
 
@@ -70,6 +72,9 @@ pub struct ControlAllocator {
     /// Largest |torque| (N m) any rotor speeds can produce, per axis; requests
     /// are first brought inside it so that infinities cannot create NaN.
     torque_bound: [f64; 3],
+    /// Built for rotors of which one or more is not intact: yaw is then free
+    /// (see [`ControlAllocator::with_health`]).
+    degraded: bool,
 }
 
 impl ControlAllocator {
@@ -78,26 +83,43 @@ impl ControlAllocator {
     /// which also covers a rank-deficient `A` (e.g. `C_tau = 0`, where `A A^T`
     /// is singular): the missing component is then never produced.
     pub fn new(allocation: &Allocation, speed_max: f64) -> Self {
-        Self::for_matrix(allocation.matrix, speed_max)
+        Self::for_matrix(allocation.matrix, speed_max, false)
     }
 
     /// The allocator for rotors of health `eta_i` in [0, 1]: the matrix
     /// `A diag(eta)`, whose column of a lost rotor is zero, so that the
     /// minimum-norm solution never commands it and the priorities work with
     /// the rotors that remain.
+    ///
+    /// With any rotor below full health the allocation is *degraded*: yaw is
+    /// given up. On the paper's PNPNPN layout one lost rotor leaves hover
+    /// possible only with the opposite rotor at zero, and around that point
+    /// roll and yaw torques come coupled; so thrust keeps its priority, roll
+    /// and pitch are produced with the yaw torque free (of either sign), and
+    /// only then is the yaw torque brought as close to the request as the
+    /// remaining room allows. The thrust-only point, the largest thrust and
+    /// the loops' torque limits use the null space (the freedom among the
+    /// remaining rotors), not the minimum-norm direction alone.
     pub fn with_health(allocation: &Allocation, speed_max: f64, health: &[f64; ROTOR_COUNT]) -> Self {
         let mut matrix = allocation.matrix;
         for (i, &eta) in health.iter().enumerate() {
             matrix.column_mut(i).scale_mut(eta);
         }
-        Self::for_matrix(matrix, speed_max)
+        Self::for_matrix(matrix, speed_max, health.iter().any(|&eta| eta < 1.0))
     }
 
-    fn for_matrix(matrix: SMatrix<f64, 4, ROTOR_COUNT>, speed_max: f64) -> Self {
+    fn for_matrix(matrix: SMatrix<f64, 4, ROTOR_COUNT>, speed_max: f64, degraded: bool) -> Self {
         let largest = matrix.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
-        let pinv = matrix
+        let mut pinv = matrix
             .pseudo_inverse(largest * 1e-12)
             .unwrap_or_else(|_| SMatrix::<f64, ROTOR_COUNT, 4>::zeros());
+        if degraded {
+            // A lost rotor makes exact zeros (the lost rotor, often the one
+            // opposite) that the SVD returns as round-off of either sign; left
+            // so, they would put the thrust-only point outside the box and
+            // steer the simplex through a degenerate vertex.
+            flush_round_off(&mut pinv);
+        }
         let speed_max = if speed_max.is_finite() {
             speed_max.max(0.0)
         } else {
@@ -108,15 +130,56 @@ impl ControlAllocator {
         let thrust_max = max_scale_along(&Squares::zeros(), &thrust_column, f64::INFINITY, square_max);
         let torque_bound =
             [1, 2, 3].map(|row| matrix.row(row).iter().map(|a| a.abs()).sum::<f64>() * square_max);
-        Self {
+        let mut null = null_basis(&matrix, &pinv);
+        if let (true, Some(basis)) = (degraded, &mut null) {
+            flush_round_off(basis);
+        }
+        let mut allocator = Self {
             matrix,
             pinv,
-            null: null_basis(&matrix, &pinv),
+            null,
             speed_max,
             square_max,
             thrust_max: if thrust_max.is_finite() { thrust_max } else { 0.0 },
             torque_bound,
+            degraded,
+        };
+        if let (true, Some(null)) = (degraded, allocator.null) {
+            // The largest thrust with zero torques, over the null space too:
+            // an LP in (T, z) from T = 0, z = 0.
+            let (n0, n1): (Squares, Squares) = (null.column(0).into_owned(), null.column(1).into_owned());
+            let bound = matrix.row(0).iter().map(|a| a.abs()).sum::<f64>() * square_max;
+            let rows = box_rows::<3, { 2 * ROTOR_COUNT + 2 }>(
+                &Squares::zeros(),
+                [&thrust_column, &n0, &n1],
+                &[(0.0, bound)],
+                square_max,
+            );
+            let best = simplex_max_first(&rows).map_or(0.0, |x| x[0].clamp(0.0, bound));
+            allocator.thrust_max = allocator.thrust_max.max(best);
         }
+        allocator
+    }
+
+    /// The feasible thrust-only point for `thrust` (N, within [0, thrust_max]):
+    /// `A^+ (T, 0, 0, 0)`, moved by the least null-space offset when a lost
+    /// rotor puts it outside the box.
+    fn thrust_only(&self, thrust: f64) -> Squares {
+        let base: Squares = self.pinv.column(0) * thrust;
+        let tolerance = FEASIBILITY_TOLERANCE * self.square_max;
+        match &self.null {
+            Some(null) if self.degraded && !in_box(&base, self.square_max, tolerance) => {
+                let z = nearest_null_offset(&base, null, self.square_max).unwrap_or_else(Vector2::zeros);
+                base + null * z
+            }
+            _ => base,
+        }
+    }
+
+    /// Whether the allocation is degraded (a rotor below full health): yaw
+    /// is then free, see [`Self::with_health`].
+    pub fn is_degraded(&self) -> bool {
+        self.degraded
     }
 
     /// Largest total thrust the rotors can give (N): `6 C_T w_max^2` for the paper's layout.
@@ -138,7 +201,11 @@ impl ControlAllocator {
     /// the minimum-norm solution can add to `thrust` (N) with the other two
     /// torques zero. The controller uses it as the attitude loops' output limit.
     pub fn torque_authority(&self, thrust: f64) -> [f64; 3] {
-        let base = self.pinv.column(0) * sanitize(thrust).clamp(0.0, self.thrust_max);
+        let thrust = sanitize(thrust).clamp(0.0, self.thrust_max);
+        if let (true, Some(null)) = (self.degraded, &self.null) {
+            return self.degraded_torque_authority(null, &self.thrust_only(thrust));
+        }
+        let base = self.pinv.column(0) * thrust;
         [1, 2, 3].map(|k| {
             let column: Squares = self.pinv.column(k).into_owned();
             let up = max_scale_along(&base, &column, f64::INFINITY, self.square_max);
@@ -148,6 +215,42 @@ impl ControlAllocator {
                 authority
             } else {
                 0.0
+            }
+        })
+    }
+
+    /// [`Self::torque_authority`] when degraded: roll (pitch) torque with the
+    /// pitch (roll) torque zero and the yaw free, the least of the two
+    /// directions; yaw with roll and pitch zero, the larger of the two, so
+    /// that the yaw loop keeps pushing where the rotors still can.
+    fn degraded_torque_authority(&self, null: &NullBasis, base: &Squares) -> [f64; 3] {
+        let (n0, n1): (Squares, Squares) = (null.column(0).into_owned(), null.column(1).into_owned());
+        let m = self.square_max;
+        let yaw: Squares = self.pinv.column(3).into_owned();
+        let reach = |dir: &Squares, bound: f64, yaw_free: bool| -> f64 {
+            let x = if yaw_free {
+                let yaw_bound = self.torque_bound[2];
+                let rows = box_rows::<4, { 2 * ROTOR_COUNT + 4 }>(
+                    base,
+                    [dir, &yaw, &n0, &n1],
+                    &[(0.0, bound), (-yaw_bound, yaw_bound)],
+                    m,
+                );
+                simplex_max_first(&rows).map(|x| x[0])
+            } else {
+                let rows = box_rows::<3, { 2 * ROTOR_COUNT + 2 }>(base, [dir, &n0, &n1], &[(0.0, bound)], m);
+                simplex_max_first(&rows).map(|x| x[0])
+            };
+            x.map_or(0.0, |v| v.clamp(0.0, bound))
+        };
+        [1, 2, 3].map(|k| {
+            let column: Squares = self.pinv.column(k).into_owned();
+            let bound = self.torque_bound[k - 1];
+            let (up, down) = (reach(&column, bound, k != 3), reach(&(-column), bound, k != 3));
+            if k == 3 {
+                up.max(down)
+            } else {
+                up.min(down)
             }
         })
     }
@@ -164,13 +267,15 @@ impl ControlAllocator {
         let (yaw, _, yaw_bound) = bound_pair(request.torque.z, 0.0, bz, 0.0);
 
         // Thrust alone is feasible by construction of thrust_max.
-        let base: Squares = self.pinv.column(0) * thrust;
+        let base = self.thrust_only(thrust);
         let roll_pitch: Squares = self.pinv.column(1) * roll + self.pinv.column(2) * pitch;
         let yaw_part: Squares = self.pinv.column(3) * yaw;
         let full = base + roll_pitch + yaw_part;
         let tolerance = FEASIBILITY_TOLERANCE * self.square_max;
         let (squares, roll_pitch_scale, yaw_scale) = if in_box(&full, self.square_max, tolerance) {
             (full, 1.0, 1.0)
+        } else if let (true, Some(null)) = (self.degraded, &self.null) {
+            self.redistribute_without_yaw(null, &base, &roll_pitch, yaw)
         } else if let Some(null) = &self.null {
             self.redistribute(null, &base, &roll_pitch, &yaw_part)
         } else {
@@ -254,6 +359,55 @@ impl ControlAllocator {
         finish(base + yaw_part * yaw_scale, roll_pitch_scale, yaw_scale)
     }
 
+    /// [`Self::redistribute`] when degraded: yaw is free.
+    /// 1. If some null-space offset makes the request feasible, the least one.
+    /// 2. Else the largest roll/pitch factor s for which *some* yaw torque y
+    ///    (either sign, within what rotors reach) and offset z fit: an LP in
+    ///    (s, y, z) from the thrust-only point.
+    /// 3. Then the yaw torque closest to the request with that s, moving from
+    ///    the y of step 2 toward it: an LP in (y, z).
+    /// 4. The least offset z that realizes both.
+    fn redistribute_without_yaw(
+        &self,
+        null: &NullBasis,
+        base: &Squares,
+        roll_pitch: &Squares,
+        yaw_request: f64,
+    ) -> (Squares, f64, f64) {
+        let m = self.square_max;
+        let yaw: Squares = self.pinv.column(3).into_owned();
+        let full = base + roll_pitch + yaw * yaw_request;
+        if let Some(z) = nearest_null_offset(&full, null, m) {
+            return (full + null * z, 1.0, 1.0);
+        }
+        let (n0, n1): (Squares, Squares) = (null.column(0).into_owned(), null.column(1).into_owned());
+        let yaw_bound = self.torque_bound[2];
+        let rows = box_rows::<4, { 2 * ROTOR_COUNT + 4 }>(
+            base,
+            [roll_pitch, &yaw, &n0, &n1],
+            &[(0.0, 1.0), (-yaw_bound, yaw_bound)],
+            m,
+        );
+        let (scale, y0, z0) = simplex_max_first(&rows).map_or((0.0, 0.0, Vector2::zeros()), |x| {
+            (x[0].clamp(0.0, 1.0), x[1], Vector2::new(x[2], x[3]))
+        });
+        let centre = base + roll_pitch * scale;
+        // Toward the request from y0: maximize u = sign (y - y0) <= |request - y0|.
+        let sign = if yaw_request >= y0 { 1.0 } else { -1.0 };
+        let start = centre + yaw * y0 + null * z0;
+        let rows = box_rows::<3, { 2 * ROTOR_COUNT + 2 }>(
+            &start,
+            [&(yaw * sign), &n0, &n1],
+            &[(-2.0 * yaw_bound, (yaw_request - y0).abs())],
+            m,
+        );
+        let y = y0 + sign * simplex_max_first(&rows).map_or(0.0, |x| x[0].max(0.0));
+        let centre = centre + yaw * y;
+        let z = nearest_null_offset(&centre, null, m).unwrap_or(z0);
+        let yaw_scale = if yaw_request != 0.0 { y / yaw_request } else { 1.0 };
+        (centre + null * z, scale, yaw_scale)
+    }
+
     /// The wrench `A w^2` that rotor speeds `w` (rad/s) produce (N, N m).
     pub fn wrench_of(&self, rotor_speeds: &[f64; ROTOR_COUNT]) -> Wrench {
         let squares = Squares::from_fn(|i, _| rotor_speeds[i] * rotor_speeds[i]);
@@ -278,6 +432,18 @@ fn null_basis(a: &SMatrix<f64, 4, ROTOR_COUNT>, pinv: &SMatrix<f64, ROTOR_COUNT,
             eigen.eigenvectors.column(j).into_owned(),
         ])),
         _ => None,
+    }
+}
+
+/// Sets the entries of each column below 1e-9 of its largest to zero.
+fn flush_round_off<const C: usize>(m: &mut SMatrix<f64, ROTOR_COUNT, C>) {
+    for mut column in m.column_iter_mut() {
+        let largest = column.amax();
+        column.iter_mut().for_each(|x| {
+            if x.abs() < 1e-9 * largest {
+                *x = 0.0;
+            }
+        });
     }
 }
 
@@ -507,7 +673,7 @@ mod tests {
     /// Largest first coordinate over the bounded polytope `{x : a . x <= b + tol}`
     /// of dimension `D`, by enumerating its vertices (`D` active rows at a time);
     /// `None` if no vertex is feasible. `tolerance[r]` is the slack allowed on row r.
-    fn lp_max_first<const D: usize, const R: usize>(
+    pub(super) fn lp_max_first<const D: usize, const R: usize>(
         rows: &[(SVector<f64, D>, f64); R],
         tolerance: &[f64; R],
     ) -> Option<f64> {
@@ -630,6 +796,93 @@ mod tests {
             let reference = lp_max_first(&rows, &tolerance).expect("x = 0 is feasible");
             let simplex = simplex_max_first(&rows).expect("bounded")[0];
             assert!((reference - simplex).abs() < 1e-9, "{reference} vs {simplex}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod degraded_tests {
+    //! The allocation with a lost rotor: its LPs against vertex enumeration,
+    //! and the hover that is left.
+
+    use super::tests::lp_max_first;
+    use super::*;
+    use crate::model::{Airframe, HEXA_X};
+
+    fn allocator_without(lost: usize) -> ControlAllocator {
+        let a = Airframe::default();
+        let allocation = Allocation::new(&HEXA_X, a.arm_length, a.c_t, a.c_tau);
+        let mut health = [1.0; ROTOR_COUNT];
+        health[lost] = 0.0;
+        ControlAllocator::with_health(&allocation, a.motor_speed_max, &health)
+    }
+
+    #[test]
+    fn without_one_rotor_the_thrust_left_is_four_rotors_at_full_speed() {
+        let a = Airframe::default();
+        for lost in 0..ROTOR_COUNT {
+            let c = allocator_without(lost);
+            // Zero torques need the opposite rotor at zero: four rotors remain.
+            let expected = 4.0 * a.c_t * a.motor_speed_max.powi(2);
+            assert!(
+                (c.thrust_max() - expected).abs() < 1e-9 * expected,
+                "lost {}",
+                lost + 1
+            );
+            let hover = c.allocate(&Wrench {
+                thrust: a.mass * a.g,
+                torque: Vector3::zeros(),
+            });
+            let opposite = (lost + 3) % ROTOR_COUNT;
+            assert_eq!(hover.rotor_speeds[lost], 0.0);
+            assert!(hover.rotor_speeds[opposite] < 1e-3, "{:?}", hover.rotor_speeds);
+            assert!((hover.wrench.thrust - a.mass * a.g).abs() < 1e-9);
+            assert!(hover.wrench.torque.norm() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn the_yaw_free_lps_match_vertex_enumeration() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for lost in 0..ROTOR_COUNT {
+            let c = allocator_without(lost);
+            let null = c.null.expect("two-dimensional null space");
+            let (n0, n1): (Squares, Squares) = (null.column(0).into_owned(), null.column(1).into_owned());
+            let m = c.square_max;
+            let yaw: Squares = c.pinv.column(3).into_owned();
+            let yaw_bound = c.torque_bound[2];
+            for _ in 0..100 {
+                let base = c.thrust_only((random() * 0.4 + 0.5) * c.thrust_max);
+                assert!(in_box(&base, m, FEASIBILITY_TOLERANCE * m));
+                let roll_pitch: Squares =
+                    c.pinv.column(1) * (20.0 * random()) + c.pinv.column(2) * (20.0 * random());
+                let rows = box_rows::<4, { 2 * ROTOR_COUNT + 4 }>(
+                    &base,
+                    [&roll_pitch, &yaw, &n0, &n1],
+                    &[(0.0, 1.0), (-yaw_bound, yaw_bound)],
+                    m,
+                );
+                let tolerance: [f64; 2 * ROTOR_COUNT + 4] = std::array::from_fn(|r| {
+                    if r < 2 * ROTOR_COUNT {
+                        FEASIBILITY_TOLERANCE * m
+                    } else {
+                        1e-12
+                    }
+                });
+                let reference = lp_max_first(&rows, &tolerance).expect("x = 0 is feasible");
+                let simplex = simplex_max_first(&rows).expect("bounded")[0];
+                assert!(
+                    (reference - simplex).abs() < 1e-9,
+                    "lost {}: {reference} vs {simplex}",
+                    lost + 1
+                );
+            }
         }
     }
 }

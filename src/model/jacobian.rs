@@ -5,7 +5,7 @@
 //! w_1 .. w_6), and the inputs `u` in the order of [`INPUT_COUNT`]: the six
 //! clamped rotor speed commands (rad/s), the wind (3, m/s), the external force
 //! (3, N), the external torque (3, N m) and the six rotor healths; `f` is
-//! [`Vehicle::derivative`]. The outputs are `y = (roll, pitch, yaw, T,
+//! [`super::vehicle::Vehicle::derivative`]. The outputs are `y = (roll, pitch, yaw, T,
 //! tau_roll, tau_pitch, tau_yaw)`: the Euler angles of the quaternion and the
 //! rotors' wrench. [`FreeFlight`] is the paper's model alone (13 states, the
 //! rotor speeds as inputs), the view the paper's linearization takes.
