@@ -24,6 +24,7 @@
 
 #![warn(missing_docs)]
 
+mod capabilities;
 mod model;
 mod render;
 mod structure;
@@ -31,6 +32,7 @@ mod types;
 mod units;
 mod variables;
 
+pub use capabilities::{FlagError, FlagValue};
 pub use model::{
     Category, CoSimulation, DefaultExperiment, FmiModelDescription, FmiVersion, LogCategories, ModelExchange,
     VariableNamingConvention,

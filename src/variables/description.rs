@@ -95,6 +95,151 @@ fn unit_definitions() -> md::UnitDefinitions {
     md::UnitDefinitions { units }
 }
 
+/// The FMI interfaces a capability flag is declared for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interfaces {
+    /// Both the `ModelExchange` and the `CoSimulation` element.
+    Both,
+    /// The `ModelExchange` element only.
+    ModelExchange,
+    /// The `CoSimulation` element only.
+    CoSimulation,
+}
+
+impl Interfaces {
+    /// Whether the flag belongs to the `ModelExchange` element.
+    pub fn model_exchange(self) -> bool {
+        matches!(self, Self::Both | Self::ModelExchange)
+    }
+
+    /// Whether the flag belongs to the `CoSimulation` element.
+    pub fn co_simulation(self) -> bool {
+        matches!(self, Self::Both | Self::CoSimulation)
+    }
+}
+
+/// One capability flag of the model description and what it means for this FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Capability {
+    /// The attribute name, as the FMI 2.0 schema spells it.
+    pub flag: &'static str,
+    /// The elements that declare it.
+    pub interfaces: Interfaces,
+    /// The declared value.
+    pub value: md::FlagValue,
+    /// What the value means for a user of this FMU, in one sentence.
+    pub meaning: &'static str,
+}
+
+const fn flag(flag: &'static str, interfaces: Interfaces, value: bool, meaning: &'static str) -> Capability {
+    Capability {
+        flag,
+        interfaces,
+        value: md::FlagValue::Bool(value),
+        meaning,
+    }
+}
+
+/// Every capability flag of `modelDescription.xml`. The `ModelExchange` and
+/// `CoSimulation` elements are built from this list and the FMU's
+/// `documentation/index.html` and `docs/interface.md` print it, so what the
+/// FMU declares and what its documents say are the same facts.
+pub const CAPABILITIES: &[Capability] = &[
+    flag(
+        "needsExecutionTool",
+        Interfaces::Both,
+        false,
+        "The shared library is the whole FMU: no tool or licence server has to run beside it.",
+    ),
+    flag(
+        "canBeInstantiatedOnlyOncePerProcess",
+        Interfaces::Both,
+        false,
+        "Instances share no global state: any number can run in one process, also in parallel threads.",
+    ),
+    flag(
+        "canNotUseMemoryManagementFunctions",
+        Interfaces::Both,
+        true,
+        "The FMU allocates its own memory; the importer's allocateMemory and freeMemory callbacks are never called.",
+    ),
+    flag(
+        "canGetAndSetFMUstate",
+        Interfaces::Both,
+        true,
+        "fmi2GetFMUstate and fmi2SetFMUstate save and restore the whole instance; continuing from a restored \
+         state repeats the original run bit for bit.",
+    ),
+    flag(
+        "canSerializeFMUstate",
+        Interfaces::Both,
+        true,
+        "A saved state serializes to a self-checking byte string (format version, GUID, checksum) that \
+         fmi2DeSerializeFMUstate verifies before using it.",
+    ),
+    flag(
+        "providesDirectionalDerivative",
+        Interfaces::Both,
+        true,
+        "fmi2GetDirectionalDerivative gives exact tangents (forward-mode dual numbers) of the state derivatives \
+         and of the attitude, thrust, torque and rotor speed outputs, seeded on the 13 states and the six \
+         motor_speed_cmd inputs.",
+    ),
+    flag(
+        "completedIntegratorStepNotNeeded",
+        Interfaces::ModelExchange,
+        true,
+        "fmi2CompletedIntegratorStep does nothing and never requests an event; the quaternion is renormalized \
+         at event iterations instead.",
+    ),
+    flag(
+        "canHandleVariableCommunicationStepSize",
+        Interfaces::CoSimulation,
+        true,
+        "Any communication step, changing from step to step: each is split into RK4 sub-steps of at most \
+         integrator_max_step and ends exactly on its end time.",
+    ),
+    flag(
+        "canInterpolateInputs",
+        Interfaces::CoSimulation,
+        true,
+        "fmi2SetRealInputDerivatives makes a Real input ramp linearly over the next communication step.",
+    ),
+    Capability {
+        flag: "maxOutputDerivativeOrder",
+        interfaces: Interfaces::CoSimulation,
+        value: md::FlagValue::Count(1),
+        meaning: "fmi2GetRealOutputDerivatives gives the first time derivative of the outputs that are continuous \
+                  states (x ... r); higher orders are refused.",
+    },
+    flag(
+        "canRunAsynchronuously",
+        Interfaces::CoSimulation,
+        false,
+        "fmi2DoStep computes the whole step before it returns.",
+    ),
+];
+
+fn model_exchange() -> md::ModelExchange {
+    let mut element = md::ModelExchange::new(MODEL_IDENTIFIER);
+    for c in CAPABILITIES.iter().filter(|c| c.interfaces.model_exchange()) {
+        element
+            .set_flag(c.flag, c.value)
+            .expect("CAPABILITIES names Model Exchange flags of FMI 2.0");
+    }
+    element
+}
+
+fn co_simulation() -> md::CoSimulation {
+    let mut element = md::CoSimulation::new(MODEL_IDENTIFIER);
+    for c in CAPABILITIES.iter().filter(|c| c.interfaces.co_simulation()) {
+        element
+            .set_flag(c.flag, c.value)
+            .expect("CAPABILITIES names Co-Simulation flags of FMI 2.0");
+    }
+    element
+}
+
 /// The complete model description of the hexacopter FMU.
 pub fn model_description() -> md::FmiModelDescription {
     let defaults = Simulator::default();
@@ -130,29 +275,8 @@ pub fn model_description() -> md::FmiModelDescription {
         generation_tool: Some(format!("hexacopter xtask {}", env!("CARGO_PKG_VERSION"))),
         variable_naming_convention: Some(md::VariableNamingConvention::Structured),
         number_of_event_indicators: Some(EVENT_INDICATOR_COUNT as u32),
-        model_exchange: Some(md::ModelExchange {
-            needs_execution_tool: Some(false),
-            completed_integrator_step_not_needed: Some(true),
-            can_be_instantiated_only_once_per_process: Some(false),
-            can_not_use_memory_management_functions: Some(true),
-            can_get_and_set_fmu_state: Some(true),
-            can_serialize_fmu_state: Some(true),
-            provides_directional_derivative: Some(true),
-            ..md::ModelExchange::new(MODEL_IDENTIFIER)
-        }),
-        co_simulation: Some(md::CoSimulation {
-            needs_execution_tool: Some(false),
-            can_handle_variable_communication_step_size: Some(true),
-            can_interpolate_inputs: Some(true),
-            max_output_derivative_order: Some(1),
-            can_run_asynchronuously: Some(false),
-            can_be_instantiated_only_once_per_process: Some(false),
-            can_not_use_memory_management_functions: Some(true),
-            can_get_and_set_fmu_state: Some(true),
-            can_serialize_fmu_state: Some(true),
-            provides_directional_derivative: Some(true),
-            ..md::CoSimulation::new(MODEL_IDENTIFIER)
-        }),
+        model_exchange: Some(model_exchange()),
+        co_simulation: Some(co_simulation()),
         unit_definitions: Some(unit_definitions()),
         log_categories: Some(md::LogCategories {
             categories: Category::ALL
@@ -179,4 +303,57 @@ pub fn model_description() -> md::FmiModelDescription {
 /// The model description as XML text.
 pub fn model_description_xml() -> String {
     md::to_xml(&model_description()).expect("the model description always serializes")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A flag listed twice for one element would be set twice, the second
+    /// value silently winning over the first.
+    #[test]
+    fn each_flag_is_listed_once_per_element() {
+        for (element, applies) in [
+            (
+                "ModelExchange",
+                Interfaces::model_exchange as fn(Interfaces) -> bool,
+            ),
+            ("CoSimulation", Interfaces::co_simulation),
+        ] {
+            let mut names: Vec<_> = CAPABILITIES
+                .iter()
+                .filter(|c| applies(c.interfaces))
+                .map(|c| c.flag)
+                .collect();
+            let count = names.len();
+            names.sort_unstable();
+            names.dedup();
+            assert_eq!(names.len(), count, "a {element} flag is listed twice");
+        }
+    }
+
+    #[test]
+    fn the_elements_declare_exactly_the_listed_flags() {
+        let sorted = |mut flags: Vec<(&'static str, md::FlagValue)>| {
+            flags.sort_by_key(|(name, _)| *name);
+            flags
+        };
+        let listed = |applies: fn(Interfaces) -> bool| {
+            sorted(
+                CAPABILITIES
+                    .iter()
+                    .filter(|c| applies(c.interfaces))
+                    .map(|c| (c.flag, c.value))
+                    .collect(),
+            )
+        };
+        let md = model_description();
+        let me = md.model_exchange.expect("Model Exchange is offered");
+        let cs = md.co_simulation.expect("Co-Simulation is offered");
+        assert_eq!(sorted(me.flags()), listed(Interfaces::model_exchange));
+        assert_eq!(sorted(cs.flags()), listed(Interfaces::co_simulation));
+        // Every flag FMI 2.0 defines is declared explicitly, none left to the schema's default.
+        assert_eq!(me.flags().len(), md::ModelExchange::flag_names().len());
+        assert_eq!(cs.flags().len(), md::CoSimulation::flag_names().len());
+    }
 }

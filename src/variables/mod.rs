@@ -8,7 +8,7 @@ mod log_categories;
 mod table;
 mod units;
 
-pub use description::{model_description, model_description_xml};
+pub use description::{model_description, model_description_xml, Capability, Interfaces, CAPABILITIES};
 pub use guid::guid;
 pub use log_categories::Category;
 pub use table::MODEL_IDENTIFIER;

@@ -1,8 +1,14 @@
-//! `documentation/index.html` of the FMU, generated from the model description
-//! so that the variable list is always the binary's.
+//! The FMU's `documentation/index.html`, made from the model description the
+//! binary ships and from [`CAPABILITIES`], the list the model description's
+//! capability flags are built from, so that it cannot say something the FMU
+//! does not declare.
 
-use hexacopter::variables::model_description;
-use model_description::{ScalarVariable, VariableType};
+use hexacopter::simulator::Simulator;
+use hexacopter::variables::Interfaces;
+use hexacopter::variables::{model_description, CAPABILITIES};
+use model_description::{
+    format_f64, Causality, FmiModelDescription, ScalarVariable, Variability, VariableType,
+};
 
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
@@ -10,48 +16,256 @@ fn escape(text: &str) -> String {
         .replace('>', "&gt;")
 }
 
-fn row(v: &ScalarVariable) -> String {
-    let (kind, unit, display, start) = match &v.kind {
+/// One table cell; names are shown as code.
+enum Cell {
+    Code(String),
+    Text(String),
+}
+
+/// A table of the page.
+struct Table {
+    /// The HTML `id`, by which tests find the table.
+    id: &'static str,
+    header: &'static [&'static str],
+    rows: Vec<Vec<Cell>>,
+}
+
+impl Table {
+    fn html(&self) -> String {
+        let mut out = format!("<table id=\"{}\">\n<tr>", self.id);
+        for h in self.header {
+            out += &format!("<th>{}</th>", escape(h));
+        }
+        out += "</tr>\n";
+        for row in &self.rows {
+            out += "<tr>";
+            for cell in row {
+                out += &match cell {
+                    Cell::Code(text) if text.is_empty() => "<td></td>".to_string(),
+                    Cell::Code(text) => format!("<td><code>{}</code></td>", escape(text)),
+                    Cell::Text(text) => format!("<td>{}</td>", escape(text)),
+                };
+            }
+            out += "</tr>\n";
+        }
+        out + "</table>\n"
+    }
+}
+
+/// Shown for a flag that one of the two elements does not have.
+const NOT_A_FLAG: &str = "n/a";
+
+/// One row per flag name; a flag declared for both interfaces with different
+/// values would be two entries of [`CAPABILITIES`] and shows both values.
+fn capability_table() -> Table {
+    let mut names: Vec<&str> = Vec::new();
+    for c in CAPABILITIES {
+        if !names.contains(&c.flag) {
+            names.push(c.flag);
+        }
+    }
+    let value = |flag: &str, applies: fn(Interfaces) -> bool| {
+        CAPABILITIES
+            .iter()
+            .find(|c| c.flag == flag && applies(c.interfaces))
+            .map_or(NOT_A_FLAG.to_string(), |c| c.value.to_string())
+    };
+    let rows = names
+        .iter()
+        .map(|&flag| {
+            let meanings: Vec<&str> = CAPABILITIES
+                .iter()
+                .filter(|c| c.flag == flag)
+                .map(|c| c.meaning)
+                .collect();
+            vec![
+                Cell::Code(flag.to_string()),
+                Cell::Text(value(flag, Interfaces::model_exchange)),
+                Cell::Text(value(flag, Interfaces::co_simulation)),
+                Cell::Text(meanings.join(" ")),
+            ]
+        })
+        .collect();
+    Table {
+        id: "capabilities",
+        header: &["flag", "Model Exchange", "Co-Simulation", "what it means here"],
+        rows,
+    }
+}
+
+/// The continuous states in the order of the state vector (the order of
+/// `ModelStructure/Derivatives`), each with its derivative and nominal value.
+fn state_table(md: &FmiModelDescription) -> Table {
+    let variables = &md.model_variables.variables;
+    let nominals = Simulator::default().nominals_of_continuous_states();
+    let rows = md
+        .model_structure
+        .derivatives
+        .iter()
+        .enumerate()
+        .map(|(k, unknown)| {
+            let derivative = &variables[unknown.index as usize - 1];
+            let VariableType::Real(real) = &derivative.kind else {
+                unreachable!("derivatives are Real")
+            };
+            let state = &variables[real.derivative.expect("a derivative names its state") as usize - 1];
+            vec![
+                Cell::Text(k.to_string()),
+                Cell::Code(state.name.clone()),
+                Cell::Code(derivative.name.clone()),
+                Cell::Text(unit_of(state)),
+                Cell::Text(nominals.get(k).map(|n| format_f64(*n)).unwrap_or_default()),
+            ]
+        })
+        .collect();
+    Table {
+        id: "states",
+        header: &["k", "state", "derivative", "unit", "nominal"],
+        rows,
+    }
+}
+
+fn log_category_table(md: &FmiModelDescription) -> Table {
+    let categories = md.log_categories.as_ref().map_or(&[][..], |c| &c.categories);
+    Table {
+        id: "log-categories",
+        header: &["category", "what it holds"],
+        rows: categories
+            .iter()
+            .map(|c| {
+                vec![
+                    Cell::Code(c.name.clone()),
+                    Cell::Text(c.description.clone().unwrap_or_default()),
+                ]
+            })
+            .collect(),
+    }
+}
+
+/// The causality as the XML writes it.
+fn causality_name(c: Option<Causality>) -> &'static str {
+    match c {
+        Some(Causality::Parameter) => "parameter",
+        Some(Causality::CalculatedParameter) => "calculatedParameter",
+        Some(Causality::Input) => "input",
+        Some(Causality::Output) => "output",
+        Some(Causality::Local) | None => "local",
+        Some(Causality::Independent) => "independent",
+    }
+}
+
+/// The variability as the XML writes it.
+fn variability_name(v: Option<Variability>) -> &'static str {
+    match v {
+        Some(Variability::Constant) => "constant",
+        Some(Variability::Fixed) => "fixed",
+        Some(Variability::Tunable) => "tunable",
+        Some(Variability::Discrete) => "discrete",
+        Some(Variability::Continuous) | None => "continuous",
+    }
+}
+
+fn unit_of(v: &ScalarVariable) -> String {
+    match &v.kind {
+        VariableType::Real(r) => r.unit.clone().unwrap_or_default(),
+        _ => String::new(),
+    }
+}
+
+/// Type, display unit, start and admissible range, as the XML has them.
+fn attributes(v: &ScalarVariable) -> (&'static str, String, String, String) {
+    let range = |min: Option<String>, max: Option<String>| match (min, max) {
+        (Some(min), Some(max)) => format!("[{min}, {max}]"),
+        (Some(min), None) => format!(">= {min}"),
+        (None, Some(max)) => format!("<= {max}"),
+        (None, None) => String::new(),
+    };
+    match &v.kind {
         VariableType::Real(r) => (
             "Real",
-            r.unit.clone().unwrap_or_default(),
             r.display_unit.clone().unwrap_or_default(),
-            r.start.map(|s| s.to_string()).unwrap_or_default(),
+            r.start.map(format_f64).unwrap_or_default(),
+            range(r.min.map(format_f64), r.max.map(format_f64)),
         ),
         VariableType::Integer(i) => (
             "Integer",
             String::new(),
-            String::new(),
             i.start.map(|s| s.to_string()).unwrap_or_default(),
+            range(i.min.map(|m| m.to_string()), i.max.map(|m| m.to_string())),
         ),
         VariableType::Boolean(b) => (
             "Boolean",
             String::new(),
-            String::new(),
             b.start.map(|s| s.to_string()).unwrap_or_default(),
+            String::new(),
         ),
-        _ => ("", String::new(), String::new(), String::new()),
-    };
-    let causality = v.causality.map(|c| format!("{c:?}")).unwrap_or_default();
-    format!(
-        "<tr><td><code>{}</code></td><td>{}</td><td>{kind}</td><td>{causality}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-        escape(&v.name),
-        v.value_reference,
-        escape(&unit),
-        escape(&display),
-        escape(&start),
-        escape(v.description.as_deref().unwrap_or("")),
-    )
+        VariableType::String(_) => ("String", String::new(), String::new(), String::new()),
+        VariableType::Enumeration(_) => ("Enumeration", String::new(), String::new(), String::new()),
+    }
 }
 
-const BODY: &str = r#"
+/// The variables of one causality (all of them for `None`), in model-description order.
+fn variable_table(md: &FmiModelDescription, id: &'static str, causality: Option<Causality>) -> Table {
+    let rows = md
+        .model_variables
+        .variables
+        .iter()
+        .filter(|v| causality.is_none() || v.causality == causality)
+        .map(|v| {
+            let (kind, display, start, range) = attributes(v);
+            vec![
+                Cell::Code(v.name.clone()),
+                Cell::Text(causality_name(v.causality).into()),
+                Cell::Text(variability_name(v.variability).into()),
+                Cell::Text(kind.into()),
+                Cell::Text(v.value_reference.to_string()),
+                Cell::Text(unit_of(v)),
+                Cell::Text(display),
+                Cell::Text(start),
+                Cell::Text(range),
+                Cell::Text(v.description.clone().unwrap_or_default()),
+            ]
+        })
+        .collect();
+    Table {
+        id,
+        header: &[
+            "name",
+            "causality",
+            "variability",
+            "type",
+            "VR",
+            "unit",
+            "display unit",
+            "start",
+            "range",
+            "description",
+        ],
+        rows,
+    }
+}
+
+const MODEL: &str = r#"
 <h2>What it models</h2>
 <p>A hexacopter after Le &amp; Nam, <i>A study on the modeling of a hexacopter</i> (2015), with the
-corrections of the project's <code>docs/conventions.md</code>: a 13-state quaternion Newton-Euler rigid
-body, six fixed-pitch rotors with thrust <code>T_i = C_T w_i^2</code> and drag torque
-<code>C_tau w_i^2</code>, the rotors' gyroscopic effect, and flat ground at z = 0. Rotor speeds are
-held constant over a communication step and integrated with classical RK4 in sub-steps of at most
-<code>integrator_max_step</code>.</p>
+corrections listed in the project's <code>docs/departures-from-the-paper.md</code>: a 13-state quaternion
+Newton-Euler rigid body, six fixed-pitch rotors with thrust <code>T_i = C_T w_i^2</code> and drag torque
+<code>C_tau w_i^2</code>, the rotors' gyroscopic effect, rotor speeds clamped to
+<code>[0, motor_speed_max]</code>, and flat ground at z = 0. An optional cascaded PID controller (paper
+section 4) flies it from attitude or position set points. No aerodynamic drag, wind or motor dynamics are
+modelled: rotor speeds follow their commands instantly.</p>
+
+<h2>Interfaces</h2>
+<p>One binary offers both FMI 2.0 interfaces:</p>
+<ul>
+<li><b>Co-Simulation</b>: <code>fmi2DoStep</code> integrates with classical RK4 in sub-steps of at most
+<code>integrator_max_step</code> (default 1 ms), the rotor speed commands held over each communication
+step.</li>
+<li><b>Model Exchange</b>: the importer's integrator owns the 13 continuous states (below); the
+controller's samples are time events and the ground contact is a state event.</li>
+</ul>
+<p>Both can save, restore and serialize the FMU state and give exact directional derivatives; the
+capability flags below are generated from the same list as the model description's.</p>
 
 <h2>Frames and motor layout</h2>
 <p>Earth frame: z up, gravity (0, 0, -g). Body frame FLU: x forward, y left, z up. Attitude: unit
@@ -88,27 +302,154 @@ opposite sign, which does not.</p>
 at rest while the vertical thrust does not exceed the weight; the vehicle lifts off as soon as it does. A
 touchdown sets the velocity and body rates to zero.</p>
 
-<h2>Capabilities</h2>
-<p>Co-Simulation, any communication step size; no asynchronous steps; no FMU state; no directional
-derivatives. Errors (unknown value references, non-finite inputs, writing outputs, calls in the wrong
-state, invalid parameters) return fmi2Error, change nothing, and are logged naming the function, the
-variable and the reason.</p>
+<h2>Control modes</h2>
+<table id="control-modes">
+<tr><th><code>control_mode</code></th><th>inputs used</th><th>what runs</th></tr>
+<tr><td>0 (default)</td><td><code>motor_speed_cmd[1..6]</code></td><td>nothing: the speeds are clamped and applied</td></tr>
+<tr><td>1</td><td><code>roll_ref</code>, <code>pitch_ref</code>, <code>yaw_ref</code>, <code>z_ref</code></td><td>attitude PIDs and the altitude cascade (paper 4.1)</td></tr>
+<tr><td>2</td><td><code>x_ref</code>, <code>y_ref</code>, <code>z_ref</code>, <code>yaw_ref</code></td><td>position, velocity and attitude cascade (paper 4.2)</td></tr>
+</table>
+<p>The controller samples every <code>control_period</code> (default 1 ms) on its own clock, whatever the
+communication step.</p>
+"#;
+
+const ERRORS: &str = r#"
+<p>Errors (unknown value references, non-finite values, writing outputs or fixed parameters after
+initialization, calls in the wrong state, invalid parameters) return fmi2Error, change nothing, and are
+logged naming the function, the variable and the reason. A caught panic is fmi2Fatal.</p>
 "#;
 
 /// The HTML page.
 pub fn index_html() -> String {
     let md = model_description();
-    let rows: String = md.model_variables.variables.iter().map(row).collect();
+    let states = state_table(&md).html();
+    let model_exchange = format!(
+        "<h2>Model Exchange</h2>\n<p>{count} continuous states, in this order, with their derivatives and the \
+         nominal values that <code>fmi2GetNominalsOfContinuousStates</code> returns:</p>\n{states}\
+         <p>numberOfEventIndicators = {indicators}: the ground. While flying the indicator is z (a touchdown \
+         when it crosses zero downward); while resting it is the weight minus the vertical thrust (a lift-off \
+         when it crosses zero); constant 1 without ground. In control modes 1 and 2 the controller's samples \
+         are time events (<code>nextEventTime</code>); in mode 0 the rotor speeds follow the inputs directly. \
+         Event iterations renormalize the quaternion.</p>\n",
+        count = md.model_structure.derivatives.len(),
+        indicators = md.number_of_event_indicators.unwrap_or(0),
+    );
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{name} FMU</title>\n\
          <style>body{{font-family:sans-serif;max-width:70em;margin:2em auto}}td,th{{padding:2px 8px;\
          border-bottom:1px solid #ddd;text-align:left}}pre{{background:#f6f6f6;padding:1em}}</style></head>\n\
-         <body>\n<h1>{name} FMU {version}</h1>\n<p>{description}</p>\n{BODY}\n<h2>Variables</h2>\n<table>\n\
-         <tr><th>name</th><th>VR</th><th>type</th><th>causality</th><th>unit</th><th>display unit</th>\
-         <th>start</th><th>description</th></tr>\n{rows}</table>\n<p>GUID {guid}</p>\n</body>\n</html>\n",
+         <body>\n<h1>{name} FMU {version}</h1>\n<p>{description}</p>\n{MODEL}\n<h2>Capabilities</h2>\n\
+         {capabilities}{ERRORS}\n{model_exchange}\n<h2>Log categories</h2>\n{categories}\n<h2>Variables</h2>\n\
+         {variables}<p>GUID {guid}</p>\n</body>\n</html>\n",
         name = escape(&md.model_name),
         version = escape(md.version.as_deref().unwrap_or("")),
         description = escape(md.description.as_deref().unwrap_or("")),
+        capabilities = capability_table().html(),
+        categories = log_category_table(&md).html(),
+        variables = variable_table(&md, "variables", None).html(),
         guid = escape(&md.guid),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use model_description::FlagValue;
+
+    /// `name="value"` attributes of the first `<element .../>` in `xml`.
+    fn xml_attributes(xml: &str, element: &str) -> Vec<(String, String)> {
+        let start = xml.find(&format!("<{element} ")).expect("element present") + element.len() + 2;
+        let end = start + xml[start..].find("/>").expect("an empty element");
+        let mut rest = &xml[start..end];
+        let mut pairs = Vec::new();
+        while let Some(eq) = rest.find("=\"") {
+            let close = eq + 2 + rest[eq + 2..].find('"').expect("closing quote");
+            pairs.push((rest[..eq].trim().to_string(), rest[eq + 2..close].to_string()));
+            rest = &rest[close + 1..];
+        }
+        pairs
+    }
+
+    /// The cells of the rows of the HTML table with `id`, tags stripped.
+    fn html_rows(html: &str, id: &str) -> Vec<Vec<String>> {
+        let start = html.find(&format!("<table id=\"{id}\">")).expect("table present");
+        let end = start + html[start..].find("</table>").expect("table closed");
+        html[start..end]
+            .split("<tr>")
+            .skip(2)
+            .map(|row| {
+                row.split("<td>")
+                    .skip(1)
+                    .map(|cell| {
+                        let cell = cell.split("</td>").next().unwrap_or_default();
+                        cell.replace("<code>", "").replace("</code>", "")
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn html_shows_every_capability_flag_of_the_xml_with_its_value() {
+        let xml = hexacopter::variables::model_description_xml();
+        let html = index_html();
+        let rows = html_rows(&html, "capabilities");
+        for (element, column) in [("ModelExchange", 1), ("CoSimulation", 2)] {
+            let flags = xml_attributes(&xml, element);
+            let flags: Vec<_> = flags
+                .iter()
+                .filter(|(name, _)| name != "modelIdentifier")
+                .collect();
+            assert!(!flags.is_empty(), "{element} declares flags");
+            for (name, value) in flags {
+                let row = rows
+                    .iter()
+                    .find(|row| &row[0] == name)
+                    .unwrap_or_else(|| panic!("documentation/index.html does not show {element} {name}"));
+                assert_eq!(
+                    &row[column], value,
+                    "{element} {name} in documentation/index.html"
+                );
+            }
+        }
+        // And nothing the XML does not declare.
+        for row in &rows {
+            for (element, column) in [("ModelExchange", 1), ("CoSimulation", 2)] {
+                let declared = xml_attributes(&xml, element)
+                    .into_iter()
+                    .find(|(n, _)| *n == row[0]);
+                match declared {
+                    Some((_, value)) => assert_eq!(row[column], value),
+                    None => assert_eq!(row[column], NOT_A_FLAG, "{} for {element}", row[0]),
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn html_describes_both_interfaces_and_the_model_exchange_states() {
+        let html = index_html();
+        assert!(html.contains("<b>Co-Simulation</b>"));
+        assert!(html.contains("<b>Model Exchange</b>"));
+        assert!(html.contains("<h2>Model Exchange</h2>"));
+        assert!(!html.contains("no FMU state"));
+        assert!(!html.contains("no directional derivatives"));
+        let states: Vec<String> = html_rows(&html, "states")
+            .into_iter()
+            .map(|row| row[1].clone())
+            .collect();
+        assert_eq!(
+            states,
+            ["x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "p", "q", "r"]
+        );
+        let md = model_description();
+        let indicators = md.number_of_event_indicators.expect("declared");
+        assert!(html.contains(&format!("numberOfEventIndicators = {indicators}")));
+    }
+
+    #[test]
+    fn flag_values_print_as_the_xml_writes_them() {
+        assert_eq!(FlagValue::Bool(true).to_string(), "true");
+        assert_eq!(FlagValue::Count(1).to_string(), "1");
+    }
 }
