@@ -1,6 +1,6 @@
 //! One RK4 physics step of 1 ms at hover, the paper's Table 3 airframe with
-//! g = 9.98, set up like the C baseline /work/shared/bench/rigid_body_rk4.c
-//! (at rest at the origin, level, ground disabled as the C code has none).
+//! g = 9.98, set up like the C baseline benches/c/rigid_body_rk4.c (at rest
+//! at the origin, level, ground disabled as the C code has none).
 
 use std::hint::black_box;
 

@@ -77,9 +77,10 @@ fn test() -> Result<(), String> {
         .arg(&fmu))
 }
 
-/// Criterion's physics step, then in the same run the C baseline of
-/// `../shared/bench/`, the C harness timing fmi2DoStep through the library,
-/// and the wall time of the 50 s scenario in fmpy.
+/// Criterion's physics step, then in the same run the plain C baseline of
+/// the same step (`benches/c/rigid_body_rk4.c`), the C harness timing
+/// fmi2DoStep through the library, and the wall time of the 50 s scenario in
+/// fmpy: one run on one machine, so the figures can be read as ratios.
 fn bench() -> Result<(), String> {
     run(cargo().args(["bench", "--bench", "physics_step"]))?;
     fmu::build()?;
@@ -88,7 +89,7 @@ fn bench() -> Result<(), String> {
         "-O2",
         "-o",
         "target/rigid_body_rk4",
-        "../shared/bench/rigid_body_rk4.c",
+        "benches/c/rigid_body_rk4.c",
         "-lm",
     ]))?;
     run(&mut Command::new("target/rigid_body_rk4"))?;
