@@ -1,4 +1,5 @@
-//! The hexacopter's variable table (names fixed by docs/interface.md).
+//! The hexacopter's variable table. Its names are a contract with users, listed
+//! in docs/interface.md, whose variable tables are generated from this one.
 
 use super::Slot;
 use super::{FmuModel, Variable};

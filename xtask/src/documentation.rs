@@ -1,7 +1,9 @@
-//! The FMU's `documentation/index.html`, made from the model description the
-//! binary ships and from [`CAPABILITIES`], the list the model description's
-//! capability flags are built from, so that it cannot say something the FMU
-//! does not declare.
+//! The FMU's `documentation/index.html` and the generated parts of
+//! `docs/interface.md`. Both are made from the model description the binary
+//! ships and from [`CAPABILITIES`], the list the model description's
+//! capability flags are built from, so neither can say something the FMU
+//! does not declare. The tests below fail when `docs/interface.md` is behind
+//! the code.
 
 use hexacopter::simulator::Simulator;
 use hexacopter::variables::Interfaces;
@@ -22,7 +24,8 @@ enum Cell {
     Text(String),
 }
 
-/// A table of the page.
+/// A table rendered to Markdown for `docs/` and to HTML for the FMU, so the
+/// two show the same rows.
 struct Table {
     /// The HTML `id`, by which tests find the table.
     id: &'static str,
@@ -31,6 +34,27 @@ struct Table {
 }
 
 impl Table {
+    // The Markdown side runs only in the tests, which check docs/interface.md
+    // and, with HEXACOPTER_UPDATE_DOCS=1, rewrite it.
+    #[cfg(test)]
+    fn markdown(&self) -> String {
+        let line = |cells: Vec<String>| format!("| {} |\n", cells.join(" | "));
+        let mut out = line(self.header.iter().map(|h| h.to_string()).collect());
+        out += &line(self.header.iter().map(|_| "---".to_string()).collect());
+        for row in &self.rows {
+            out += &line(
+                row.iter()
+                    .map(|cell| match cell {
+                        Cell::Code(text) if text.is_empty() => String::new(),
+                        Cell::Code(text) => format!("`{text}`"),
+                        Cell::Text(text) => text.replace('|', "\\|"),
+                    })
+                    .collect(),
+            );
+        }
+        out
+    }
+
     fn html(&self) -> String {
         let mut out = format!("<table id=\"{}\">\n<tr>", self.id);
         for h in self.header {
@@ -245,6 +269,60 @@ fn variable_table(md: &FmiModelDescription, id: &'static str, causality: Option<
     }
 }
 
+/// The generated blocks of `docs/interface.md`, by the name in their markers.
+#[cfg(test)]
+pub fn interface_md_blocks() -> Vec<(&'static str, String)> {
+    let md = model_description();
+    vec![
+        (
+            "inputs",
+            variable_table(&md, "inputs", Some(Causality::Input)).markdown(),
+        ),
+        (
+            "outputs",
+            variable_table(&md, "outputs", Some(Causality::Output)).markdown(),
+        ),
+        (
+            "parameters",
+            variable_table(&md, "parameters", Some(Causality::Parameter)).markdown(),
+        ),
+        (
+            "state-derivatives",
+            variable_table(&md, "locals", Some(Causality::Local)).markdown(),
+        ),
+        ("capabilities", capability_table().markdown()),
+        ("states", state_table(&md).markdown()),
+        ("log-categories", log_category_table(&md).markdown()),
+    ]
+}
+
+#[cfg(test)]
+fn begin_marker(name: &str) -> String {
+    format!("<!-- BEGIN GENERATED {name} -->")
+}
+
+#[cfg(test)]
+fn end_marker(name: &str) -> String {
+    format!("<!-- END GENERATED {name} -->")
+}
+
+/// `text` with the content between each block's markers replaced by the
+/// block; an error names a block whose markers are missing.
+#[cfg(test)]
+pub fn regenerate(text: &str, blocks: &[(&str, String)]) -> Result<String, String> {
+    let mut out = text.to_string();
+    for (name, content) in blocks {
+        let (begin, end) = (begin_marker(name), end_marker(name));
+        let start = out.find(&begin).ok_or_else(|| format!("no `{begin}` marker"))? + begin.len();
+        let stop = start
+            + out[start..]
+                .find(&end)
+                .ok_or_else(|| format!("no `{end}` marker after `{begin}`"))?;
+        out.replace_range(start..stop, &format!("\n{content}"));
+    }
+    Ok(out)
+}
+
 const MODEL: &str = r#"
 <h2>What it models</h2>
 <p>A hexacopter after Le &amp; Nam, <i>A study on the modeling of a hexacopter</i> (2015), with the
@@ -354,7 +432,82 @@ pub fn index_html() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hexacopter::variables::{Access, FmuModel};
     use model_description::FlagValue;
+
+    const UPDATE: &str = "HEXACOPTER_UPDATE_DOCS";
+
+    fn interface_md_path() -> std::path::PathBuf {
+        crate::root().join("docs/interface.md")
+    }
+
+    /// `docs/interface.md`'s generated blocks are what the code generates now.
+    /// With HEXACOPTER_UPDATE_DOCS=1 the file is rewritten instead.
+    #[test]
+    fn interface_md_is_up_to_date() {
+        let path = interface_md_path();
+        let text = std::fs::read_to_string(&path).expect("docs/interface.md exists");
+        let current = regenerate(&text, &interface_md_blocks()).expect("every block has its markers");
+        if current == text {
+            return;
+        }
+        if std::env::var(UPDATE).as_deref() == Ok("1") {
+            std::fs::write(&path, current).expect("docs/interface.md is writable");
+            eprintln!("rewrote {}", path.display());
+            return;
+        }
+        panic!(
+            "docs/interface.md is behind the variable table or the capability list: run \
+             `{UPDATE}=1 cargo test -p xtask interface_md` and commit the result"
+        );
+    }
+
+    /// Checked from the variable table itself, not from the generator: every
+    /// variable has a row with its causality, type and unit.
+    #[test]
+    fn interface_md_lists_every_variable_with_causality_and_unit() {
+        let text = std::fs::read_to_string(interface_md_path()).expect("docs/interface.md exists");
+        // Only the variable tables: prose and other tables may name a variable too.
+        let mut in_table = false;
+        let mut lines = Vec::new();
+        for line in text.lines() {
+            if let Some(name) = line.strip_prefix("<!-- BEGIN GENERATED ") {
+                in_table = [
+                    "inputs -->",
+                    "outputs -->",
+                    "parameters -->",
+                    "state-derivatives -->",
+                ]
+                .contains(&name);
+            } else if line.starts_with("<!-- END GENERATED ") {
+                in_table = false;
+            } else if in_table {
+                lines.push(line);
+            }
+        }
+        for v in Simulator::variables() {
+            let prefix = format!("| `{}` |", v.name);
+            let rows: Vec<_> = lines.iter().filter(|line| line.starts_with(&prefix)).collect();
+            assert_eq!(rows.len(), 1, "docs/interface.md lists {} once", v.name);
+            let row = rows[0];
+            let cells: Vec<&str> = row.split(" | ").map(str::trim).collect();
+            let causality = format!("{:?}", v.causality).to_lowercase();
+            let (kind, unit) = match v.access {
+                Access::Real { .. } => ("Real", v.unit),
+                Access::Integer { .. } => ("Integer", ""),
+                Access::Boolean { .. } => ("Boolean", ""),
+            };
+            assert_eq!(cells[1], causality, "causality of {}", v.name);
+            assert_eq!(cells[3], kind, "type of {}", v.name);
+            assert_eq!(cells[5], unit, "unit of {}", v.name);
+            assert_eq!(
+                cells[6],
+                v.display_unit.unwrap_or(""),
+                "display unit of {}",
+                v.name
+            );
+        }
+    }
 
     /// `name="value"` attributes of the first `<element .../>` in `xml`.
     fn xml_attributes(xml: &str, element: &str) -> Vec<(String, String)> {
@@ -451,5 +604,18 @@ mod tests {
     fn flag_values_print_as_the_xml_writes_them() {
         assert_eq!(FlagValue::Bool(true).to_string(), "true");
         assert_eq!(FlagValue::Count(1).to_string(), "1");
+    }
+
+    #[test]
+    fn regenerate_replaces_only_between_markers_and_names_a_missing_one() {
+        let text = "a\n<!-- BEGIN GENERATED t -->\nold\n<!-- END GENERATED t -->\nb\n";
+        let out = regenerate(text, &[("t", "new\n".to_string())]).unwrap();
+        assert_eq!(
+            out,
+            "a\n<!-- BEGIN GENERATED t -->\nnew\n<!-- END GENERATED t -->\nb\n"
+        );
+        assert_eq!(regenerate(&out, &[("t", "new\n".to_string())]).unwrap(), out);
+        let missing = regenerate(text, &[("u", String::new())]).unwrap_err();
+        assert!(missing.contains("BEGIN GENERATED u"), "{missing}");
     }
 }
