@@ -1,10 +1,21 @@
 //! The paper's two closed-loop simulations (sections 4.1 and 4.2) through the
-//! model's plant (airframe Table 3, g = 9.98), with the project's acceptance
-//! criteria. Run with `-- --nocapture` to see the measured numbers.
+//! FMU's own simulator (`Simulator::step`: the controller sampled on its clock,
+//! rotor speeds held between samples), airframe Table 3 with g = 9.98, with the
+//! project's acceptance criteria. Run with `-- --nocapture` to see the
+//! measured numbers.
+//!
+//! The attitude angles are checked against the paper's own design of each
+//! loop (`control_common::design`): one axis, `J dnu/dt = tau`,
+//! `d(angle)/dt = nu`, under its PID sampled every `dt`. The rigid body differs
+//! from that design only by the couplings the design leaves out, and those are
+//! bounded from the logged state; so each angle must stay within that bound of
+//! its design response, at every instant of the run. That is what "an angle
+//! stays at 0 before its own step" and "a step settles" mean here.
 
 mod control_common;
 
-use control_common::{after, max_over, nearest, ClosedLoop, Sample};
+use control_common::design::{bound_between, check_axis_against_design, max_between, Axis, ANGLE_ROUND_OFF};
+use control_common::{after, max_over, nearest, Flight, Sample};
 use hexacopter::control::{ControlMode, Gains, Limits, Setpoints, DEFAULT_SAMPLE_PERIOD};
 use hexacopter::model::Airframe;
 use nalgebra::Vector3;
@@ -33,7 +44,7 @@ fn scenario_42_setpoints(_t: f64) -> Setpoints {
 }
 
 fn run_41(dt: f64) -> Vec<Sample> {
-    ClosedLoop::new(Gains::paper_table2(), ControlMode::Attitude, dt).run(60.0, scenario_41_setpoints)
+    Flight::new(Gains::paper_table2(), ControlMode::Attitude, dt).run(60.0, scenario_41_setpoints)
 }
 
 /// Overshoot beyond `to` of a step from `from` to `to`, as a fraction of the
@@ -64,37 +75,67 @@ fn check_41(dt: f64) {
     assert!(z_10 < 0.25, "z error after 10 s: {z_10} m");
     assert!(z_20 < 0.05, "z error after 20 s: {z_20} m");
 
+    // Each angle against its design, at every instant (module doc).
+    let gains = Gains::paper_table2();
     type Angle = fn(&Sample) -> f64;
-    let steps: [(&str, Angle, f64, f64, f64); 3] = [
-        ("roll", |s| s.euler.roll, 10.0, 20.0, -10.0 * DEG),
-        ("pitch", |s| s.euler.pitch, 20.0, 30.0, 10.0 * DEG),
-        ("yaw", |s| s.euler.yaw, 30.0, 60.0, 45.0 * DEG),
+    let steps: [(&str, Axis, Angle, f64, f64, f64); 3] = [
+        ("roll", Axis::Roll, |s| s.euler.roll, 10.0, 20.0, -10.0 * DEG),
+        ("pitch", Axis::Pitch, |s| s.euler.pitch, 20.0, 30.0, 10.0 * DEG),
+        ("yaw", Axis::Yaw, |s| s.euler.yaw, 30.0, 60.0, 45.0 * DEG),
     ];
-    for (name, angle, t_step, t_next, target) in steps {
-        let over = overshoot(&log, t_step, t_next, 0.0, target, angle);
-        let error = |from: f64, to: f64| max_over(&log, from, to, |s| angle(s) - target) / DEG;
-        let (e_8_10, e_10, e_45) = (
-            error(t_step + 8.0, t_step + 10.0),
-            error(t_step + 10.0, t_next.min(45.0).max(t_step + 10.0)),
-            error(45.0, 60.0),
+    for (name, axis, angle, t_step, t_next, target) in steps {
+        let (design, bounds) =
+            check_axis_against_design(name, axis, &Airframe::paper_table3(), &gains, dt, &log);
+
+        // Before its own step the angle's set point is 0 and its design stays
+        // exactly at 0; the rigid body moves it only through the couplings.
+        // Before 10 s nothing but round-off couples (all set points 0, equal
+        // rotor speeds, no body rate): exactly 0 up to round-off.
+        let before_10 = max_over(&log, 0.0, 10.0 - dt, angle);
+        assert!(
+            before_10 <= ANGLE_ROUND_OFF,
+            "{name} before 10 s: {before_10:e} rad"
         );
+        let before = max_over(&log, 0.0, t_step - dt, angle);
+        let allowed = bound_between(&log, &bounds, 0.0, t_step - dt) + ANGLE_ROUND_OFF;
         println!(
-            "  {name}: overshoot {:.1} %, max error over [+8, +10] s {e_8_10:.3} deg, \
-             from +10 s {e_10:.3} deg, for t >= 45 s {e_45:.3} deg",
+            "  {name} before its step at {t_step} s: at most {before:.3e} rad (before 10 s {before_10:.1e}; \
+             coupling bound + round-off {allowed:.3e})"
+        );
+        assert!(
+            before <= allowed,
+            "{name} before {t_step} s: {before:e} rad, allowed {allowed:e}"
+        );
+
+        // The project's acceptance of a step: overshoot below 35 %. Its
+        // settling is the design's, computed here, not measured: from 10 s
+        // after the step (the spacing of Table 1's steps) the error is at most
+        // the design's there (Table 2 gains: roll 0.099 deg, pitch 0.024 deg,
+        // yaw 0.447 deg of the 45 deg step, which the paper's yaw loop enters
+        // 0.5 deg of only 9.9 s after the step) plus the coupling bound there
+        // (below 0.01 deg); implied by the check at every sample above, and
+        // stated here as the band it gives.
+        let over = overshoot(&log, t_step, t_next, 0.0, target, angle);
+        let settled_at = t_step + 10.0;
+        let e_design = max_between(&log, settled_at, t_next, |k| design[k] - target) / DEG;
+        let e_bound = bound_between(&log, &bounds, settled_at, t_next) / DEG;
+        let e_10 = max_over(&log, settled_at, t_next, |s| angle(s) - target) / DEG;
+        let e_45 = max_over(&log, 45.0, 60.0, |s| angle(s) - target) / DEG;
+        println!(
+            "  {name}: overshoot {:.1} %, from +10 s error {e_10:.3} deg (design {e_design:.3} deg, \
+             coupling bound {e_bound:.4} deg), for t >= 45 s {e_45:.3} deg",
             100.0 * over
         );
         assert!(over < 0.35, "{name} overshoot {over}");
+        assert!(
+            e_10 <= e_design + e_bound + ANGLE_ROUND_OFF / DEG,
+            "{name} error from 10 s after its step: {e_10} deg, band {e_design} + {e_bound} deg"
+        );
         assert!(e_45 < 1.0, "{name} error after 45 s: {e_45} deg");
-        if name == "yaw" {
-            // A 45 deg step: 0.5 deg is 1.1 % of it, which the paper's yaw gains
-            // reach only 9.9 s after the step (the linear closed loop does the
-            // same); 8 s after it the error is 2.1 deg, 4.6 % of the step.
-            assert!(e_10 < 0.5, "yaw error from 10 s after its step: {e_10} deg");
-            assert!(
-                e_8_10 < 0.05 * 45.0,
-                "yaw error 8-10 s after its step: {e_8_10} deg"
-            );
-        } else {
+        if axis != Axis::Yaw {
+            // Within 5 % of the 10 deg step over [+8, +10] s, before the next
+            // step disturbs it (the design is within 5 % from 7.7 s and 7.4 s).
+            let e_8_10 = max_over(&log, t_step + 8.0, t_step + 10.0, |s| angle(s) - target) / DEG;
             assert!(e_8_10 < 0.5, "{name} error 8-10 s after its step: {e_8_10} deg");
         }
     }
@@ -132,13 +173,14 @@ fn check_41(dt: f64) {
             nearest(&log, t).output.rotor_speeds
         );
     }
-    assert_speeds_in_range(&log);
+    assert_rotor_limits(&log, true);
 }
 
 /// Checks scenario 4.2 at sample period `dt`, heading `yaw_ref`, and prints the numbers.
 fn check_42(dt: f64, yaw_ref: f64) {
-    let mut closed_loop = ClosedLoop::new(Gains::default(), ControlMode::Position, dt);
-    let log = closed_loop.run(30.0, |t| Setpoints {
+    let gains = Gains::default();
+    let mut flight = Flight::new(gains, ControlMode::Position, dt);
+    let log = flight.run(30.0, |t| Setpoints {
         yaw: yaw_ref,
         ..scenario_42_setpoints(t)
     });
@@ -154,14 +196,21 @@ fn check_42(dt: f64, yaw_ref: f64) {
         let r = s.output.attitude_ref;
         (r.roll.cos() * r.pitch.cos()).acos()
     });
-    let overshoot_x = max_over(&log, 0.0, 30.0, |s| (s.position.x - 10.0).max(0.0));
+    // Overshoot of each coordinate beyond its set point (m), from the start at 0.
+    let past = |f: fn(&Sample) -> f64, set: f64| max_over(&log, 0.0, 30.0, |s| (f(s) - set).max(0.0));
+    let overshoot = [
+        past(|s| s.position.x, 10.0),
+        past(|s| s.position.y, 5.0),
+        past(|s| s.position.z, 5.0),
+    ];
     println!(
         "4.2, dt = {dt} s, yaw {:.0} deg: distance at 10 s {d_10:.4} m, max for t >= 20 s {d_20:.5} m, \
-         max tilt {:.2} deg (set point {:.2} deg, limit {:.0} deg), x overshoot {overshoot_x:.3} m",
+         max tilt {:.2} deg (set point {:.2} deg, limit {:.0} deg), overshoot x, y, z {:.4?} m",
         yaw_ref / DEG,
         tilt / DEG,
         tilt_ref / DEG,
-        tilt_max / DEG
+        tilt_max / DEG,
+        overshoot
     );
     assert!(d_10 < 0.25, "distance at 10 s: {d_10} m");
     assert!(d_20 < 0.02, "distance after 20 s: {d_20} m");
@@ -170,15 +219,70 @@ fn check_42(dt: f64, yaw_ref: f64) {
         tilt_ref <= tilt_max + 1e-12,
         "tilt set point {tilt_ref} rad above the limit"
     );
-    assert_speeds_in_range(&log);
+    // Requirements on flying past the set point:
+    // - x and y: by no more than the 2 cm the scenario allows at its end (the
+    //   distance criterion after 20 s), so the approach needs no swing back
+    //   from beyond its final tolerance. This is what the outer loop's Kd
+    //   (Gains::XY) is for: with Kd = 0, x overshoots by about 0.5 m.
+    // - z: below 35 % of the 5 m step, the project's criterion for every step
+    //   (as for the attitude steps of 4.1). The altitude loop is the paper's
+    //   z PID (Table 5) on the vz PI, whose zero at -Ki/Kp = -0.29 rad/s gives
+    //   an overshoot even without the 3 m/s climb limit (16 % for a small step).
+    for (name, over, allowed) in [
+        ("x", overshoot[0], 0.02),
+        ("y", overshoot[1], 0.02),
+        ("z", overshoot[2], 0.35 * 5.0),
+    ] {
+        assert!(over <= allowed, "{name} overshoot {over} m, allowed {allowed} m");
+    }
+    if yaw_ref == 0.0 {
+        // Yaw's set point is 0 throughout and its design stays exactly at 0,
+        // so the heading may move only by what the roll and pitch manoeuvres
+        // couple into it (kinematics while tilted, (Jxx - Jyy) p q).
+        let (_, bounds) =
+            check_axis_against_design("yaw", Axis::Yaw, &Airframe::paper_table3(), &gains, dt, &log);
+        let yaw = max_over(&log, 0.0, 30.0, |s| s.euler.yaw);
+        let allowed = bound_between(&log, &bounds, 0.0, 30.0) + ANGLE_ROUND_OFF;
+        println!(
+            "  yaw stays at 0 within {:.4} deg (coupling bound + round-off {:.4} deg)",
+            yaw / DEG,
+            allowed / DEG
+        );
+        assert!(yaw <= allowed, "yaw {yaw} rad, allowed {allowed}");
+    }
+    assert_rotor_limits(&log, yaw_ref == 0.0);
 }
 
-fn assert_speeds_in_range(log: &[Sample]) {
+/// The rotors deliver the asked wrench, up to the allocation's round-off (a
+/// few ulp of the largest wrench component, ~1e-13 N or N m; 1e-9 leaves a
+/// margin): the attitude PIDs are bounded by the torque authority, so the
+/// allocation never has to cut. And in the paper's own runs (`paper`: 4.1,
+/// and 4.2 with yaw 0) the rotor limits this project adds (0 and w_max; the
+/// paper's model has none) must not even be reached, or these would not be
+/// the paper's runs: every commanded speed strictly inside (0, w_max). (A
+/// check of [0, w_max] alone could not fail: the allocation clamps its speeds
+/// to that range by construction.) A 90-180 deg heading change at t = 0 uses
+/// the full yaw authority, with one rotor at w_max.
+fn assert_rotor_limits(log: &[Sample], paper: bool) {
     let w_max = Airframe::paper_table3().motor_speed_max;
+    let (mut lowest, mut highest, mut cut) = (f64::INFINITY, 0.0_f64, 0.0_f64);
     for s in log {
+        for &w in &s.output.rotor_speeds {
+            assert!(w.is_finite(), "{s:?}");
+            (lowest, highest) = (lowest.min(w), highest.max(w));
+        }
+        let (asked, given) = (s.output.wrench, s.output.allocated);
+        let cut_here = (asked.torque - given.torque)
+            .amax()
+            .max((asked.thrust - given.thrust).abs());
+        cut = cut.max(cut_here);
+    }
+    println!("  rotor speeds within [{lowest:.1}, {highest:.1}] rad/s, largest wrench cut {cut:.2e}");
+    assert!(cut < 1e-9, "the allocation cut the asked wrench by {cut}");
+    if paper {
         assert!(
-            s.output.rotor_speeds.iter().all(|w| (0.0..=w_max).contains(w)),
-            "{s:?}"
+            lowest > 0.0 && highest < w_max,
+            "rotor speeds [{lowest}, {highest}], limits 0 and {w_max}"
         );
     }
 }

@@ -1,18 +1,26 @@
-//! Closed-loop harness shared by the `control_*` tests: the model's plant,
-//! sampled by the controller with a zero-order hold on the rotor speeds.
+//! Closed-loop flights shared by the `control_*` tests, driven through the
+//! FMU's own simulator: `hexacopter::simulator::Simulator::step` samples the
+//! cascaded PID on its clock and holds its rotor speeds between samples, as
+//! every FMI importer runs it. No test-side copy of that loop.
 
 #![allow(dead_code)]
 
-use hexacopter::control::{CascadedPid, ControlMode, ControlOutput, Gains, Limits, Measurement, Setpoints};
-use hexacopter::model::{Airframe, EulerAngles, Hexacopter, RigidBodyState, ROTOR_COUNT};
+pub mod design;
+
+use hexacopter::control::{ControlMode, ControlOutput, Gains, Limits, Setpoints};
+use hexacopter::model::{Airframe, EulerAngles, RigidBodyState, ROTOR_COUNT};
+use hexacopter::simulator::{Parameters, Simulator};
 use nalgebra::Vector3;
 
-/// One recorded controller sample (state at the sample instant, before the command).
+/// One recorded controller sample: the state at the sample instant (before
+/// the command) and what the controller decided from it.
 #[derive(Debug, Clone, Copy)]
 pub struct Sample {
     pub t: f64,
     pub position: Vector3<f64>,
     pub euler: EulerAngles,
+    /// Body rates (p, q, r) (rad/s).
+    pub rates: Vector3<f64>,
     pub output: ControlOutput,
 }
 
@@ -25,14 +33,17 @@ impl Sample {
     }
 }
 
-pub struct ClosedLoop {
-    pub plant: Hexacopter,
-    pub controller: CascadedPid,
+/// A `Simulator` initialized at t = 0 and stepped one controller period at a
+/// time, so that each step runs exactly one sample (at its start).
+pub struct Flight {
+    pub sim: Simulator,
+    /// Controller period and communication step (s).
     pub dt: f64,
-    pub k: u64,
+    k: u64,
 }
 
-impl ClosedLoop {
+impl Flight {
+    /// The paper's airframe (Table 3, g = 9.98) at rest on the ground at the origin.
     pub fn new(gains: Gains, mode: ControlMode, dt: f64) -> Self {
         Self::with(
             Airframe::paper_table3(),
@@ -40,53 +51,67 @@ impl ClosedLoop {
             Limits::default(),
             mode,
             dt,
-            RigidBodyState::at_rest(Vector3::zeros()),
+            [0.0; 3],
+            EulerAngles::default(),
         )
     }
 
+    /// Any airframe, gains, limits, mode, controller period `dt` (s), start
+    /// position (m) and attitude.
     pub fn with(
         airframe: Airframe,
         gains: Gains,
         limits: Limits,
         mode: ControlMode,
         dt: f64,
-        state: RigidBodyState,
+        position0: [f64; 3],
+        attitude0: EulerAngles,
     ) -> Self {
-        let (plant, _warnings) = Hexacopter::new(airframe, state).expect("valid airframe");
-        let mut controller = CascadedPid::new(&airframe, gains, limits);
-        controller.set_mode(mode);
-        Self {
-            plant,
-            controller,
-            dt,
-            k: 0,
-        }
+        let mut sim = Simulator::default();
+        sim.params = Parameters {
+            airframe,
+            position0,
+            attitude0: [attitude0.roll, attitude0.pitch, attitude0.yaw],
+            control_mode: mode,
+            gains,
+            limits,
+            control_period: dt,
+            ..Parameters::default()
+        };
+        sim.initialize(0.0).expect("valid parameters");
+        Self { sim, dt, k: 0 }
     }
 
+    /// Time of the next step (s): k dt, not a running sum.
     pub fn time(&self) -> f64 {
         self.k as f64 * self.dt
     }
 
-    /// One sample: measure, command, advance by dt.
-    pub fn step(&mut self, setpoints: &Setpoints) -> Sample {
-        let state = *self.plant.state();
-        let measurement = Measurement::from_state(&state);
-        let output = self.controller.update(&measurement, setpoints, self.dt);
-        self.plant
-            .set_rotor_speeds(&output.rotor_speeds)
-            .expect("finite rotor speeds");
-        let sample = Sample {
-            t: self.time(),
-            position: state.position,
-            euler: measurement.euler,
-            output,
-        };
-        self.plant.advance(self.dt);
-        self.k += 1;
-        sample
+    /// The plant's state now.
+    pub fn state(&self) -> &RigidBodyState {
+        self.sim.state()
     }
 
-    /// Runs until `t_end` (s) with set points as a function of time.
+    /// One communication step of dt with these set points: the simulator
+    /// samples the controller at its start and advances the plant.
+    pub fn step(&mut self, setpoints: &Setpoints) -> Sample {
+        let t = self.time();
+        self.sim.inputs = *setpoints;
+        let (position, rates) = (self.sim.state().position, self.sim.state().rates);
+        let euler = self.sim.euler_angles();
+        self.sim.step(t, self.dt).expect("a step the simulator accepts");
+        self.k += 1;
+        Sample {
+            t,
+            position,
+            euler,
+            rates,
+            output: *self.sim.control(),
+        }
+    }
+
+    /// Runs until `t_end` (s) with set points as a function of time; the log
+    /// has one sample per controller period, t = 0 to t_end inclusive.
     pub fn run(&mut self, t_end: f64, setpoints: impl Fn(f64) -> Setpoints) -> Vec<Sample> {
         let n = (t_end / self.dt).round() as u64;
         let mut log = Vec::with_capacity(n as usize + 1);
