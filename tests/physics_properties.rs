@@ -5,7 +5,7 @@ mod common;
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use hexacopter::model::{Airframe, RigidBodyState, ROTOR_COUNT};
+use hexacopter::model::{Airframe, RigidBodyState};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -45,9 +45,9 @@ proptest! {
         let mut plant = common::plant(Airframe::default(), start);
         plant.ground.enabled = ground;
         plant.set_rotor_speeds(&speeds).unwrap();
-        // Speeds above motor_speed_max (444 rad/s) are clamped, never rejected.
-        prop_assert!(plant.rotor_speeds().iter().all(|w| (0.0..=444.0).contains(w)));
-        prop_assert_eq!(plant.rotor_speeds().len(), ROTOR_COUNT);
+        // Speeds above motor_speed_max (444 rad/s) are clamped, never rejected;
+        // the others are taken as given.
+        prop_assert_eq!(*plant.rotor_speeds(), speeds.map(|w| w.min(444.0)));
         plant.advance(1.0);
         let s = plant.state();
         prop_assert!(s.is_finite(), "{:?}", s);

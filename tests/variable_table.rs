@@ -56,10 +56,33 @@ fn start_values_lie_within_their_ranges() {
     }
 }
 
+/// The GUID is a hash of the interface (src/variables/guid.rs): refactorings
+/// that keep the interface keep this exact value (the model description built
+/// by `cargo xtask fmu` carries it, and importers key on it); a change of the
+/// interface changes it, and then this line with it, deliberately.
 #[test]
-fn guid_is_stable_and_well_formed() {
+fn guid_is_pinned_to_the_interface() {
+    assert_eq!(guid::<Simulator>(), "{28f9d5e1-7f88-df6f-5b67-dbbae2ce6614}");
+}
+
+/// A UUID in registry format: braces around 8-4-4-4-12 lowercase hex digits.
+#[test]
+fn guid_is_well_formed() {
     let g = guid::<Simulator>();
-    assert_eq!(g, guid::<Simulator>());
-    assert_eq!(g.len(), 38);
-    assert!(g.starts_with('{') && g.ends_with('}'));
+    let inner = g
+        .strip_prefix('{')
+        .and_then(|g| g.strip_suffix('}'))
+        .unwrap_or_else(|| panic!("{g} is not in braces"));
+    let groups: Vec<&str> = inner.split('-').collect();
+    assert_eq!(
+        groups.iter().map(|group| group.len()).collect::<Vec<_>>(),
+        [8, 4, 4, 4, 12],
+        "{g}"
+    );
+    assert!(
+        groups.iter().all(|group| group
+            .bytes()
+            .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))),
+        "{g}"
+    );
 }
