@@ -100,7 +100,7 @@ def test_agrees_with_central_differences(me_instance, vrs, seed):
         assert np.linalg.norm(ex_y - fd_y) <= 1e-6 * max(1.0, np.linalg.norm(ex_y)), known
 
 
-def test_unknowns_and_knowns_are_checked(slave_factory, vrs):
+def test_unknowns_and_knowns_are_checked(slave_factory, vrs, starts):
     s = slave_factory()
     s.fmu.setupExperiment(startTime=0.0)
     s.fmu.enterInitializationMode()
@@ -110,4 +110,12 @@ def test_unknowns_and_knowns_are_checked(slave_factory, vrs):
     assert s.call("getDirectionalDerivative", [vrs["x_error"]], [vrs["z"]], [1.0]) == 3
     assert s.logged("fmi2GetDirectionalDerivative", "no directional derivative of x_error")
     assert s.call("getDirectionalDerivative", [vrs["der(vz)"]], [vrs["z"]], [float("nan")]) == 3
-    assert s.call("getDirectionalDerivative", [vrs["z"]], [vrs["z"]], [2.0]) == 0
+    assert s.logged("fmi2GetDirectionalDerivative", "seed of z = NaN is not finite")
+    # A legal call answers with the value: a state's tangent along its own seed is the seed,
+    assert s.fmu.getDirectionalDerivative([vrs["z"]], [vrs["z"]], [2.0]) == [2.0]
+    # and, once the rotors turn at w (level, at rest), d der(vz) / d w_1 = 2 C_T w / m (eq. 17, 24).
+    s.fmu.setReal([vrs[f"motor_speed_cmd[{i}]"] for i in range(1, 7)], [300.0] * 6)
+    s.fmu.doStep(0.0, 0.01)
+    got = s.fmu.getDirectionalDerivative([vrs["der(vz)"]], [vrs["motor_speed_cmd[1]"]], [1.0])
+    # Exact tangents: only the rounding of a few products and of cos(tilt) = 1.
+    assert got == [pytest.approx(2 * starts["C_T"] * 300.0 / starts["mass"], rel=1e-12)]

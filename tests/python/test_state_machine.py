@@ -117,13 +117,35 @@ def test_invalid_parameter_is_reported_at_initialization(slave_factory, vrs):
     assert s.call("doStep", 0.0, 0.01) == OK
 
 
-def test_implausible_inertia_is_only_a_warning(slave_factory, vrs):
+def test_plausible_inertia_gives_no_warning(slave_factory, vrs):
+    """Jzz = 0.2 <= Jxx + Jyy = 0.201428: a possible body, nothing to say."""
     s = slave_factory()
     s.fmu.setupExperiment(startTime=0.0)
     s.fmu.enterInitializationMode()
     s.fmu.setReal([vrs["Jzz"]], [0.2])
     assert s.call("exitInitializationMode") == OK
     assert not s.messages
+
+
+def test_implausible_inertia_is_only_a_warning(slave_factory, vrs, starts):
+    """The paper's Jzz = 0.29239 > Jxx + Jyy: initialization warns (status and
+    log) and goes on, and the body is simulated with the inertia as given: at
+    rest in the air a yaw torque gives der(r) = torque_yaw / Jzz."""
+    s = slave_factory()
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    s.fmu.setReal([vrs["z0"]], [10.0])
+    assert s.call("exitInitializationMode") == WARNING
+    assert [(status, category) for status, category, _ in s.messages] == [(WARNING, "logStatusWarning")]
+    assert s.logged("fmi2ExitInitializationMode", "Jzz = 0.29239", "physically impossible")
+    w = [300.0, 310.0] * 3  # motors 2, 4, 6 faster: a positive yaw torque (eq. 21)
+    s.fmu.setReal([vrs[f"motor_speed_cmd[{i}]"] for i in range(1, 7)], w)
+    assert s.call("doStep", 0.0, 1e-9) == OK
+    torque, der_r = s.fmu.getReal([vrs["torque_yaw"], vrs["der(r)"]])
+    assert torque > 0
+    # p = q = 0 (the pattern has no roll or pitch torque), so no Euler or
+    # gyroscopic term: exact up to round-off.
+    assert der_r == pytest.approx(torque / starts["Jzz"], rel=1e-12)
 
 
 def test_do_step_arguments(slave_factory, vrs):
@@ -205,9 +227,6 @@ def test_null_arrays_are_refused(slave_factory, vrs):
 def test_instantiate_checks_guid_and_type(model_description, unzipped):
     from conftest import Slave
 
-    class WrongGuid(Slave):
-        pass
-
     good = Slave(model_description, unzipped)
     lib = good.fmu.dll
     lib.fmi2Instantiate.restype = ctypes.c_void_p
@@ -253,11 +272,52 @@ def test_two_instances_are_independent(slave_factory, vrs, starts):
         assert z == pytest.approx(expected, rel=1e-9, abs=1e-12)
 
 
-def test_tunable_gain_changes_during_the_run(slave_factory, vrs):
-    s = slave_factory()
-    in_state(s, "StepComplete", vrs)
-    assert s.call("setReal", [vrs["Kp_roll"]], [4.5]) == OK
-    assert s.fmu.getReal([vrs["Kp_roll"]]) == [4.5]
-    assert s.call("setReal", [vrs["Kp_roll"]], [-1.0]) == ERROR
-    assert s.logged("fmi2SetReal", "Kp_roll", "outside")
-    assert s.call("doStep", 0.0, 0.01) == OK
+def attitude_flight(slave, vrs, kp_roll_change=None, steps=2000, h=0.001):
+    """Mode 1 from hover at 5 m, roll set point 0.1 rad from t = 0, in steps of
+    h = one control period, so that each step runs one controller sample at its
+    start. `kp_roll_change` = (t, value): Kp_roll is set at that communication
+    point. Returns every step's (roll, torque_roll_cmd) and the roll just before
+    the change."""
+    fmu = slave.fmu
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setInteger([vrs["control_mode"]], [1])
+    fmu.setReal([vrs["z0"], vrs["z_ref"], vrs["roll_ref"]], [5.0, 5.0, 0.1])
+    fmu.exitInitializationMode()
+    rows, roll_at_change = [], None
+    for k in range(steps):
+        t = k * h
+        if kp_roll_change is not None and k == round(kp_roll_change[0] / h):
+            roll_at_change = fmu.getReal([vrs["roll"]])[0]
+            assert slave.call("setReal", [vrs["Kp_roll"]], [kp_roll_change[1]]) == OK
+        assert slave.call("doStep", t, h) == OK
+        rows.append(tuple(fmu.getReal([vrs["roll"], vrs["torque_roll_cmd"]])))
+    return rows, roll_at_change
+
+
+def test_tunable_gain_changes_during_the_run(slave_factory, vrs, starts):
+    """Kp_roll changed at 0.5 s (6 -> 4.5) changes the flight from that
+    instant on and not before: up to 0.5 s both runs are bit-identical; the
+    sample at 0.5 s asks for (4.5 - 6) e more roll torque, i.e. less, exactly
+    (the state and the other terms are still identical, the integral does not
+    jump; only the rounding of two products, ~1e-15 relative, remains); then
+    the roll lags the unchanged run's."""
+    t_change, kp_new = 0.5, 4.5
+    k_change = round(t_change / 0.001)
+    reference, _ = attitude_flight(slave_factory(name="unchanged"), vrs)
+    changed_slave = slave_factory(name="changed")
+    changed, roll_at_change = attitude_flight(changed_slave, vrs, (t_change, kp_new))
+    assert changed_slave.fmu.getReal([vrs["Kp_roll"]]) == [kp_new]
+    # Rows k < k_change end at or before 0.5 s: the change has not acted yet.
+    assert changed[:k_change] == reference[:k_change]
+    e = 0.1 - roll_at_change
+    assert e > 0.01  # still rising toward the set point
+    d_torque = changed[k_change][1] - reference[k_change][1]
+    assert d_torque == pytest.approx((kp_new - starts["Kp_roll"]) * e, rel=1e-9)
+    # Less torque toward the set point: the roll falls behind from then on.
+    later = [a[0] - b[0] for a, b in zip(changed[k_change + 1:k_change + 500], reference[k_change + 1:k_change + 500])]
+    assert all(d < 0 for d in later), later[:5]
+    # An invalid value is refused and changes nothing.
+    assert changed_slave.call("setReal", [vrs["Kp_roll"]], [-1.0]) == ERROR
+    assert changed_slave.logged("fmi2SetReal", "Kp_roll", "outside")
+    assert changed_slave.fmu.getReal([vrs["Kp_roll"]]) == [kp_new]
