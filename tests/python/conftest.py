@@ -14,6 +14,31 @@ from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
 
+# Leak check of the C importers: every kind of leak counts as an error, "still
+# reachable" included, so a clean run means that every heap block was freed.
+VALGRIND_MEMCHECK = ["--leak-check=full", "--show-leak-kinds=all", "--errors-for-leak-kinds=all",
+                     "--error-exitcode=1"]
+
+
+def require(tool, package=None):
+    """The path of a command-line tool a test needs. A missing tool fails the
+    test with a message saying what to install; it never skips it, so that a
+    run without the tool cannot pass."""
+    path = shutil.which(tool)
+    if path is None:
+        pytest.fail(f"`{tool}` is not installed, and this test needs it: install it (Debian/Ubuntu: "
+                    f"apt-get install {package or tool}) and run the tests again", pytrace=False)
+    return path
+
+
+def assert_valgrind_clean(stderr):
+    """Memcheck's summary of a run under VALGRIND_MEMCHECK: no error, no block
+    left allocated at exit, of any kind."""
+    report = stderr[-4000:]
+    assert "ERROR SUMMARY: 0 errors" in stderr, report
+    assert "in use at exit: 0 bytes in 0 blocks" in stderr, report
+    assert "All heap blocks were freed -- no leaks are possible" in stderr, report
+
 
 def pytest_addoption(parser):
     parser.addoption("--fmu", default=str(ROOT / "target/fmu/Hexacopter.fmu"), help="path of the FMU under test")

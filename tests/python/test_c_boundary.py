@@ -9,7 +9,7 @@ import subprocess
 import fmpy
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, VALGRIND_MEMCHECK, assert_valgrind_clean, require
 
 OFFICIAL = pathlib.Path(fmpy.__file__).parent / "c-code"
 HEADER = ROOT / "target/include/hexacopter_fmi2.h"
@@ -18,7 +18,7 @@ HEADER = ROOT / "target/include/hexacopter_fmi2.h"
 def compile_with_official_headers(header_dir, tmp_path):
     source = tmp_path / "check.c"
     source.write_text('#include "fmi2Functions.h"\n#include "hexacopter_fmi2.h"\nint main(void) { return 0; }\n')
-    return subprocess.run(["gcc", "-std=c99", "-Wall", "-Werror", "-pedantic", "-fsyntax-only",
+    return subprocess.run([require("gcc"), "-std=c99", "-Wall", "-Werror", "-pedantic", "-fsyntax-only",
                            f"-I{OFFICIAL}", f"-I{header_dir}", str(source)], capture_output=True, text=True)
 
 
@@ -42,7 +42,7 @@ def test_header_check_catches_a_wrong_signature(tmp_path):
 @pytest.fixture(scope="module")
 def harness(tmp_path_factory):
     exe = tmp_path_factory.mktemp("c") / "harness"
-    subprocess.run(["gcc", "-std=c99", "-O1", "-g", "-Wall", "-Werror", f"-I{OFFICIAL}",
+    subprocess.run([require("gcc"), "-std=c99", "-O1", "-g", "-Wall", "-Werror", f"-I{OFFICIAL}",
                     str(ROOT / "tests/c/harness.c"), "-o", str(exe), "-ldl"], check=True)
     return exe
 
@@ -58,17 +58,38 @@ def test_c_importer_runs(harness, unzipped, model_description, starts):
     assert "Jzz" in out.stderr and "%" not in out.stderr
 
 
-@pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")
 def test_c_importer_is_clean_under_valgrind(harness, unzipped, model_description):
+    """No memcheck error and every heap block freed at exit, "still reachable"
+    included (see test_valgrind.py)."""
     library = f"{unzipped}/binaries/linux64/Hexacopter.so"
-    out = subprocess.run(["valgrind", "--leak-check=full", "--errors-for-leak-kinds=definite,indirect,possible",
-                          "--error-exitcode=1", str(harness), library, model_description.guid, "3"],
-                         capture_output=True, text=True)
+    out = subprocess.run([require("valgrind"), *VALGRIND_MEMCHECK, str(harness), library, model_description.guid,
+                          "3"], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr[-3000:]
-    assert "ERROR SUMMARY: 0 errors" in out.stderr
+    assert_valgrind_clean(out.stderr)
 
 
-def test_archive_is_reproducible(fmu_path):
-    before = pathlib.Path(fmu_path).read_bytes()
-    subprocess.run([os.environ.get("CARGO", "cargo"), "xtask", "fmu"], cwd=ROOT, check=True, capture_output=True)
-    assert pathlib.Path(fmu_path).read_bytes() == before
+def test_archive_is_reproducible(fmu_path, tmp_path):
+    """`cargo xtask fmu` run twice from nothing, in two fresh target
+    directories (XTASK_FMU_TARGET_DIR, see xtask/src/fmu.rs), writes the same
+    archive byte for byte: the compiled library as well as the zip around it
+    (fixed timestamps and permissions). Two clean release builds: about two
+    minutes each on a 2-core machine."""
+    cargo = require(os.environ.get("CARGO", "cargo"))
+    archives = []
+    try:
+        for name in ("first", "second"):
+            target = tmp_path / name
+            result = subprocess.run([cargo, "xtask", "fmu"], cwd=ROOT, capture_output=True, text=True,
+                                    env={**os.environ, "XTASK_FMU_TARGET_DIR": str(target)})
+            assert result.returncode == 0, result.stderr[-3000:]
+            # Really from nothing: this build compiled the library's dependencies too.
+            assert "Compiling nalgebra" in result.stderr, result.stderr[-3000:]
+            archives.append((target / "fmu/Hexacopter.fmu").read_bytes())
+    finally:
+        for name in ("first", "second"):
+            shutil.rmtree(tmp_path / name, ignore_errors=True)
+    first, second = archives
+    assert first == second, "two clean builds gave different archives"
+    # And the FMU under test is that archive, if it was built from this tree.
+    if pathlib.Path(fmu_path).resolve() == (ROOT / "target/fmu/Hexacopter.fmu").resolve():
+        assert pathlib.Path(fmu_path).read_bytes() == first, "target/fmu/Hexacopter.fmu is not what a clean build gives"

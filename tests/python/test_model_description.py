@@ -7,6 +7,8 @@ import zipfile
 
 from fmpy.validation import validate_fmu
 
+from conftest import require
+
 # The contract of docs/interface.md: name -> (causality, unit, display unit).
 CONTRACT = {
     **{f"motor_speed_cmd[{i}]": ("input", "rad/s", "rpm") for i in range(1, 7)},
@@ -94,8 +96,8 @@ def test_start_values_are_the_binarys_defaults(slave_factory, model_description)
 
 def test_exports_exactly_the_fmi_functions(unzipped):
     library = f"{unzipped}/binaries/linux64/Hexacopter.so"
-    symbols = subprocess.run(["nm", "-D", "--defined-only", library], check=True, capture_output=True,
-                             text=True).stdout
+    symbols = subprocess.run([require("nm", "binutils"), "-D", "--defined-only", library], check=True,
+                             capture_output=True, text=True).stdout
     exported = {line.split()[-1] for line in symbols.splitlines() if re.search(r" [TD] ", line)}
     assert exported == {"fmi2" + f for f in FMI_FUNCTIONS}
 

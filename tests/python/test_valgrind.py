@@ -7,14 +7,13 @@ and under valgrind's memcheck with leak checking."""
 import os
 import pathlib
 import re
-import shutil
 import subprocess
 import time
 
 import fmpy
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, VALGRIND_MEMCHECK, assert_valgrind_clean, require
 
 OFFICIAL = pathlib.Path(fmpy.__file__).parent / "c-code"
 SOURCE = ROOT / "tests/c/every_function.c"
@@ -33,8 +32,8 @@ ALL_FUNCTIONS = re.findall(r"X\((\w+)\)", SOURCE.read_text())
 @pytest.fixture(scope="module")
 def every_function(tmp_path_factory):
     exe = tmp_path_factory.mktemp("c") / "every_function"
-    subprocess.run(["gcc", "-std=c99", "-O1", "-g", "-Wall", "-Wextra", "-Werror", f"-I{OFFICIAL}", str(SOURCE),
-                    "-o", str(exe), "-ldl", "-lm"], check=True)
+    subprocess.run([require("gcc"), "-std=c99", "-O1", "-g", "-Wall", "-Wextra", "-Werror", f"-I{OFFICIAL}",
+                    str(SOURCE), "-o", str(exe), "-ldl", "-lm"], check=True)
     return exe
 
 
@@ -64,22 +63,20 @@ def test_every_function_natively(every_function, library, model_description):
     assert all(re.match(r"\[[^]]+\|3\|logStatusError\] fmi2\w+: ", line) for line in errors), errors
 
 
-@pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")
 def test_every_function_under_valgrind(every_function, library, model_description):
+    """Zero memcheck errors and every heap block freed at exit: nothing
+    definitely, indirectly or possibly lost, and nothing still reachable either
+    (the README's claim). Checked with 10,000 cycles: nothing is left, not even
+    by libc or the dynamic loader, so no suppression is needed."""
+    valgrind = require("valgrind")
     start = time.monotonic()
-    out = subprocess.run(["valgrind", "--leak-check=full", "--errors-for-leak-kinds=definite,indirect,possible",
-                          "--error-exitcode=1", str(every_function), library, model_description.guid, str(CYCLES),
-                          str(STEPS)],
+    out = subprocess.run([valgrind, *VALGRIND_MEMCHECK, str(every_function), library, model_description.guid,
+                          str(CYCLES), str(STEPS)],
                          capture_output=True, text=True, timeout=600, env={**os.environ, "EVERY_FUNCTION_QUIET": "1"})
     elapsed = time.monotonic() - start
-    report = out.stderr[-4000:]
-    assert out.returncode == 0, out.stdout[-2000:] + report
+    assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-4000:]
     assert f"cycles: {CYCLES} x {STEPS} steps" in out.stdout
     assert "failures: 0" in out.stdout
-    assert "ERROR SUMMARY: 0 errors" in out.stderr, report
-    # Either nothing is left at exit, or whatever is left is still reachable.
-    if "All heap blocks were freed" not in out.stderr:
-        for kind in ("definitely lost", "indirectly lost", "possibly lost"):
-            assert f"{kind}: 0 bytes" in out.stderr, report
+    assert_valgrind_clean(out.stderr)
     print(f"valgrind: {CYCLES} cycles x {STEPS} steps and every function in {elapsed:.1f} s; "
           + out.stdout.splitlines()[-1])

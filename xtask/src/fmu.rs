@@ -1,5 +1,6 @@
 //! `cargo xtask fmu`: the release library packaged with its model description
-//! and documentation as `target/fmu/Hexacopter.fmu`, byte-reproducible.
+//! and documentation as `target/fmu/Hexacopter.fmu`, byte-reproducible (two
+//! builds from nothing give the same bytes; tests/python/test_c_boundary.py).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -10,14 +11,28 @@ use zip::{CompressionMethod, DateTime, ZipWriter};
 
 use crate::{cargo, documentation, header, root, run};
 
+/// Set to a directory, the library is built there (`--target-dir`) and the
+/// FMU written to its `fmu/`, instead of `target/`: the reproducibility test
+/// builds from nothing in fresh directories.
+const TARGET_DIR_VARIABLE: &str = "XTASK_FMU_TARGET_DIR";
+
 /// Builds the FMU and returns its path.
 pub fn build() -> Result<PathBuf, String> {
-    run(cargo().args(["build", "--release", "--lib", "--package", "hexacopter"]))?;
+    let mut build = cargo();
+    build.args(["build", "--release", "--lib", "--package", "hexacopter"]);
+    let target = match std::env::var_os(TARGET_DIR_VARIABLE) {
+        Some(dir) => {
+            build.arg("--target-dir").arg(root().join(&dir));
+            root().join(dir)
+        }
+        None => root().join("target"),
+    };
+    run(&mut build)?;
     header::generate()?;
-    let library = root().join("target/release/libhexacopter.so");
+    let library = target.join("release/libhexacopter.so");
     let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
     let xml = model_description_xml();
-    let out_dir = root().join("target/fmu");
+    let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
     // Kept beside the archive for reading and for tests.
     std::fs::write(out_dir.join("modelDescription.xml"), &xml).map_err(|e| e.to_string())?;
