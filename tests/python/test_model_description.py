@@ -73,7 +73,9 @@ def test_structure_lists_exactly_the_outputs(model_description):
     outputs = [v for v in model_description.modelVariables if v.causality == "output"]
     assert [u.variable for u in model_description.outputs] == outputs
     derivatives = [v for v in model_description.modelVariables if v.derivative is not None]
-    initial = [v for v in model_description.modelVariables if v in outputs or v in derivatives]
+    # The states are calculated too (the rotor states are locals, not outputs).
+    states = [d.derivative for d in derivatives]
+    initial = [v for v in model_description.modelVariables if v in outputs or v in derivatives or v in states]
     assert [u.variable for u in model_description.initialUnknowns] == initial
     assert [u.variable for u in model_description.derivatives] == derivatives
 

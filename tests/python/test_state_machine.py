@@ -127,17 +127,17 @@ def test_plausible_inertia_gives_no_warning(slave_factory, vrs):
     assert not s.messages
 
 
-def test_implausible_inertia_is_only_a_warning(slave_factory, vrs, starts):
-    """The paper's Jzz = 0.29239 > Jxx + Jyy: initialization warns (status and
-    log) and goes on, and the body is simulated with the inertia as given: at
-    rest in the air a yaw torque gives der(r) = torque_yaw / Jzz."""
+def test_the_papers_inertia_is_noted_and_simulated_as_given(slave_factory, vrs, starts):
+    """The paper's Jzz = 0.29239 > Jxx + Jyy: initialization returns OK (a
+    note in logEvents, not shown without debug logging) and goes on, and the
+    body is simulated with the inertia as given: at rest in the air a yaw
+    torque gives der(r) = torque_yaw / Jzz."""
     s = slave_factory()
     s.fmu.setupExperiment(startTime=0.0)
     s.fmu.enterInitializationMode()
     s.fmu.setReal([vrs["z0"]], [10.0])
-    assert s.call("exitInitializationMode") == WARNING
-    assert [(status, category) for status, category, _ in s.messages] == [(WARNING, "logStatusWarning")]
-    assert s.logged("fmi2ExitInitializationMode", "Jzz = 0.29239", "physically impossible")
+    assert s.call("exitInitializationMode") == OK
+    assert not s.messages
     w = [300.0, 310.0] * 3  # motors 2, 4, 6 faster: a positive yaw torque (eq. 21)
     s.fmu.setReal([vrs[f"motor_speed_cmd[{i}]"] for i in range(1, 7)], w)
     assert s.call("doStep", 0.0, 1e-9) == OK
@@ -146,6 +146,19 @@ def test_implausible_inertia_is_only_a_warning(slave_factory, vrs, starts):
     # p = q = 0 (the pattern has no roll or pitch torque), so no Euler or
     # gyroscopic term: exact up to round-off.
     assert der_r == pytest.approx(torque / starts["Jzz"], rel=1e-12)
+
+
+def test_an_inertia_beyond_the_papers_is_a_warning(slave_factory, vrs):
+    """Jzz = 0.4 = 1.99 (Jxx + Jyy), more impossible than the paper's 1.45:
+    a warning, logged in logStatusWarning, and the run goes on."""
+    s = slave_factory()
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    s.fmu.setReal([vrs["Jzz"]], [0.4])
+    assert s.call("exitInitializationMode") == WARNING
+    assert [(status, category) for status, category, _ in s.messages] == [(WARNING, "logStatusWarning")]
+    assert s.logged("fmi2ExitInitializationMode", "Jzz = 0.4", "physically impossible")
+    assert s.call("doStep", 0.0, 0.01) == OK
 
 
 def test_do_step_arguments(slave_factory, vrs):
