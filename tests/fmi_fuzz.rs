@@ -1,40 +1,69 @@
-//! A seeded, time-bounded fuzz driver for the FMI 2.0 C boundary, in process
-//! (cargo-fuzz needs nightly; this runs on stable as an integration test).
+//! A seeded fuzz driver for the FMI 2.0 C boundary, in process (cargo-fuzz
+//! needs nightly; this runs on stable as an integration test).
 //!
 //! It drives up to four instances (Co-Simulation and Model Exchange) through
 //! random sequences of all 44 exported `fmi2*` functions, with random
 //! arguments: valid and invalid value references, NaN, +-inf, 1e308,
 //! denormals, negative and zero values, NULL pointers, array lengths 0, small
 //! and `usize::MAX` (huge lengths only with NULL arrays: a huge length with a
-//! short real buffer would be the caller's UB), right and wrong communication
-//! points and step sizes, FMU states that only the FMU itself made, and random
+//! short real buffer would be the caller's UB), right, slightly and far wrong
+//! communication points, step sizes up to f64::MAX, time jumps over many
+//! controller samples, quaternions around zero norm, airframe parameters
+//! around the 1e50 limit, FMU states that only the FMU itself made, and random
 //! or mutated bytes for `fmi2DeSerializeFMUstate`.
 //!
 //! A reference model of the FMI 2.0 state machine, written here from the
 //! standard's tables (FMI 2.0.x sections 3.2.3 and 4.2.4, independent of
-//! `src/fmi2/states.rs`), predicts every return status:
+//! `src/fmi2/states.rs`) and from the limits the README documents, predicts
+//! every return status:
 //! - a call that is illegal in the current state returns fmi2Error and changes nothing;
 //! - a legal call with valid arguments returns fmi2OK (or the documented
 //!   fmi2Warning / fmi2Discard), and moves the state as the standard says;
 //! - a legal call with an invalid argument returns fmi2Error and, as the FMU
 //!   documents, leaves the instance in its state and usable;
+//! - the documented refusals return fmi2Error with a message that gives the
+//!   reason: a step of more than 1e8 RK4 sub-steps plus controller samples
+//!   ("use shorter communication steps") or one where control_period is
+//!   below the time's resolution, both moving the instance to state Error; a
+//!   communication point off by more than 1e-9 |t| whatever the step size; a
+//!   step past stopTime, also where |stopTime| + h overflows; an airframe
+//!   parameter above 1e50 at initialization; a zero quaternion in
+//!   fmi2SetContinuousStates; a tunable parameter in Continuous-Time Mode;
+//! - after a jump over missed controller samples, fmi2NewDiscreteStates runs
+//!   one sample, at the latest instant: the next event is at most one period ahead;
 //! - nothing ever returns fmi2Fatal (that is a caught panic: a bug).
 //!
 //! After every call it also checks what the logger received (every fmi2Error
 //! logs a message starting with the function's name, unless logStatusError is
-//! switched off; format always "%s"; the instance name and category right),
-//! that the FMU's own state and time agree with the model, that values set are
-//! read back bit for bit, that a restored FMU state is bit for bit the saved
-//! one, and that anything SerializeFMUstate wrote deserializes again.
+//! switched off; format always "%s"; the instance name and category right;
+//! also the logEvents line of fmi2Instantiate), that the FMU's own state and
+//! time agree with the model, that values set are read back bit for bit, that
+//! a restored FMU state is bit for bit the saved one, and that anything
+//! SerializeFMUstate wrote deserializes again. Where the FMU deviates from the
+//! standard or has a known bug, `KNOWN` says so, and the run avoids or
+//! accepts exactly that case (and counts it).
 //!
-//! Environment: `FMI_FUZZ_SECONDS` (default 60), `FMI_FUZZ_SEED` (default
-//! from the clock; printed), `FMI_FUZZ_CALLS` (stop after this many calls: with
-//! the seed, repeats a run exactly), `FMI_FUZZ_STRICT=1` (also exercise the
-//! known problems listed in `KNOWN`, which fail or hang the run),
-//! `FMI_FUZZ_WATCHDOG` (seconds one call may take, default 30), `FMI_FUZZ_TAIL`
-//! (calls printed on failure, default 60).
+//! Steps that the FMU would carry out are kept at most 2e4 sub-steps and
+//! samples (`COST_CAP`: cost control, a call stays in the milliseconds);
+//! steps beyond the 1e8 limit, which the FMU refuses without doing the work,
+//! are generated often.
 //!
-//! Run: `cargo test --release --test fmi_fuzz -- --nocapture`.
+//! Every run asserts its coverage: every function was called, every one that
+//! can succeed returned fmi2OK, and every path of `PATHS` (the refusals above)
+//! was reached. Then a second, short run from the same seed must repeat the
+//! first `REPRO_CALLS` calls and statuses exactly (an FNV-1a digest of the
+//! calls, pointers left out, and of the statuses; printed).
+//!
+//! Environment: `FMI_FUZZ_CALLS` (make exactly this many calls: with the seed,
+//! a reproducible sequence, whatever the machine's speed; CI sets both),
+//! `FMI_FUZZ_SEED` (default from the clock; printed), `FMI_FUZZ_SECONDS`
+//! (without `FMI_FUZZ_CALLS`: run this long, default 60, but at least
+//! `MIN_CALLS` calls), `FMI_FUZZ_STRICT=1` (check the standard in every case
+//! listed in `KNOWN`, which then fails or hangs the run; or a list of ids,
+//! e.g. `FMI_FUZZ_STRICT=B3,H4`), `FMI_FUZZ_WATCHDOG` (seconds one call may
+//! take, default 30), `FMI_FUZZ_TAIL` (calls printed on failure, default 60).
+//!
+//! Run: `cargo test --test fmi_fuzz -- --nocapture`.
 
 mod fmi_common;
 
@@ -62,72 +91,87 @@ const MAX_INSTANCES: usize = 4;
 const MAX_SAVED: usize = 6;
 /// Calls per episode: then everything is freed and the run starts afresh.
 const EPISODE: u64 = 4000;
-/// Largest number of RK4 sub-steps or controller samples one call may need
-/// (keeps a single call in the milliseconds; see KNOWN for what is beyond).
+/// Cost control: the most RK4 sub-steps plus controller samples the generator
+/// lets a call do that the FMU will carry out (keeps a call in the
+/// milliseconds). Steps beyond `WORK_LIMIT` are generated freely: the FMU
+/// refuses them without doing the work.
 const COST_CAP: f64 = 2e4;
+/// The README's limit: a step needing more RK4 sub-steps plus controller
+/// samples than this is refused with fmi2Error ("use shorter communication
+/// steps") and the instance goes to state Error.
+const WORK_LIMIT: f64 = 1e8;
+/// The README's limit: an airframe parameter above this magnitude is refused
+/// at initialization.
+const MAGNITUDE_LIMIT: f64 = 1e50;
+/// The airframe parameters, to which `MAGNITUDE_LIMIT` applies.
+const AIRFRAME: [&str; 10] = [
+    "mass",
+    "g",
+    "arm_length",
+    "C_T",
+    "C_tau",
+    "Jxx",
+    "Jyy",
+    "Jzz",
+    "J_r",
+    "motor_speed_max",
+];
 /// Tail of the call sequence printed on failure (`FMI_FUZZ_TAIL` overrides).
 const TAIL: usize = 60;
+/// A time-bounded run goes on past its deadline until it has made this many
+/// calls, so that its coverage assertions can hold on a slow machine.
+const MIN_CALLS: u64 = 1_000_000;
+/// Calls of the second, short run that checks that a seed repeats its sequence.
+const REPRO_CALLS: u64 = 30_000;
 /// Number of continuous states and event indicators (Model Exchange).
 const NX: usize = 13;
 const NZ: usize = 1;
 /// Written into out-buffers before a call, to see what the FMU wrote.
 const SENTINEL: u64 = 0x7ff8_dead_beef_0001;
 
-/// Known problems (see the report): in the default mode the generator avoids
-/// the inputs that trigger them, or the model accepts the FMU's documented
-/// behaviour, and counts each case; `FMI_FUZZ_STRICT=1` checks the standard.
+/// Known problems. In the default mode the generator avoids the inputs that
+/// trigger them (B4, H4), or the model accepts the FMU's behaviour (D1, D3,
+/// B3, B5), and counts each case; `FMI_FUZZ_STRICT=1` checks the standard instead
+/// (and fails, or hangs until the watchdog aborts).
 const KNOWN: &[(&str, &str)] = &[
     (
         "D1",
         "fmi2SetTime in Event Mode is only for pure discrete-time FMUs (FMI 2.0.x table, note 8); the FMU accepts it",
     ),
     (
-        "D2",
-        "fmi2GetNominalsOfContinuousStates is allowed in state Instantiated; the FMU refuses it",
-    ),
-    (
         "D3",
         "fmi2SetInteger/SetBoolean/SetString are not allowed in Continuous-Time Mode; the FMU accepts them (nvr = 0)",
     ),
     (
-        "D4",
-        "fmi2SetReal in Continuous-Time Mode is only for continuous inputs and states (note 5); the FMU accepts tunable parameters",
+        "B3",
+        "Model Exchange, control_mode 1 or 2, where control_period is below the resolution of the time (e.g. \
+         startTime 1e15, control_period 1e-3): fmi2NewDiscreteStates returns nextEventTime equal to (or before) \
+         the current time, at every event iteration, each running a controller sample; Co-Simulation refuses \
+         the same step ('control_period below the resolution of the time')",
     ),
     (
-        "D5",
-        "fmi2SetReal of a continuous-time state in Continuous-Time Mode is allowed (note 5); the FMU refuses it",
+        "B4",
+        "Model Exchange, control_mode 1 or 2, after fmi2SetTime to a time 2^64 or more control periods after \
+         startTime (e.g. 2e16 with control_period 1e-3): fmi2NewDiscreteStates returns fmi2OK with nextEventTime \
+         = startTime + (2^64 - 1) control_period, before the time; the next fmi2NewDiscreteStates overflows the \
+         sample index (u64::MAX + 1): a panic, fmi2Fatal, in a build with overflow checks (the dev profile), a \
+         wrap to sample 0 without them",
     ),
     (
-        "B1",
-        "fmi2Instantiate with loggingOn logs 'fmi2Reset: instantiated': a message that does not name fmi2Instantiate",
-    ),
-    (
-        "B2",
-        "fmi2NewDiscreteStates renormalizes a zero quaternion to NaN; a state with a non-finite model serializes but fmi2DeSerializeFMUstate refuses it",
-    ),
-    (
-        "H1",
-        "fmi2DoStep whose step needs more than ~1e4 sub-steps or samples: takes that long; 1e308 never returns",
-    ),
-    (
-        "H2",
-        "fmi2NewDiscreteStates after fmi2SetTime far ahead (or at |startTime| > ~1e12) in control modes 1, 2: runs every missed sample; 1e308 never returns",
-    ),
-    (
-        "H3",
-        "fmi2DoStep accepts a currentCommunicationPoint that is off by up to 1e-9 * communicationStepSize",
-    ),
-    (
-        "H5",
-        "fmi2DoStep past stopTime is accepted when |stopTime| + communicationStepSize overflows (the tolerance becomes inf)",
-    ),
-    (
-        "H6",
-        "fmi2ExitInitializationMode (and fmi2GetReal in Initialization Mode) never returns once arm_length * C_T overflows (an SVD of an infinite matrix)",
+        "B5",
+        "fmi2DoStep: the stopTime tolerance, 1e-9 * max(|stopTime|, communicationStepSize, 1), added to stopTime \
+         overflows to inf where stopTime is within 1e-9 of f64::MAX (e.g. stopTime = currentCommunicationPoint \
+         = f64::MAX, step 1e308): a step past stopTime is not refused as such; the work limit refuses it \
+         instead ('use shorter communication steps') and the instance goes to state Error, where a step past \
+         stopTime leaves it in StepComplete",
     ),
     (
         "H4",
-        "an FMU state from crafted (re-checksummed) bytes may hold clocks that make the next fmi2DoStep/fmi2NewDiscreteStates run ~forever",
+        "an FMU state from crafted (re-checksummed) bytes is not checked for consistent clocks: e.g. a \
+         Co-Simulation state in control_mode 2 at time 0.123 (sample index 123) with its time bytes set to 1e9 \
+         loads (fmi2DeSerializeFMUstate, fmi2SetFMUstate: fmi2OK), and the next fmi2DoStep(1e9, 1e-3) runs \
+         every missed sample (~1e12: a hang; the work limit counts only the step's own samples); from such \
+         states fmi2NewDiscreteStates may also return a nextEventTime before the time",
     ),
 ];
 
@@ -221,6 +265,10 @@ struct Var {
     base: Base,
     causality: Causality,
     tunable: bool,
+    /// variability = "continuous".
+    continuous: bool,
+    /// An airframe parameter (`AIRFRAME`).
+    airframe: bool,
     min: Option<f64>,
     max: Option<f64>,
     default: f64,
@@ -269,6 +317,8 @@ impl Table {
                     base,
                     causality: v.causality,
                     tunable: v.variability == Variability::Tunable,
+                    continuous: v.variability == Variability::Continuous,
+                    airframe: v.causality == Causality::Parameter && AIRFRAME.contains(&v.name.as_ref()),
                     min: v.min,
                     max: v.max,
                     default,
@@ -283,6 +333,7 @@ impl Table {
             })
             .collect::<Vec<_>>();
         assert_eq!(vars.iter().filter(|v| v.is_state).count(), NX);
+        assert_eq!(vars.iter().filter(|v| v.airframe).count(), AIRFRAME.len());
         Self { vars }
     }
 
@@ -339,6 +390,11 @@ impl Table {
                     "z_ref" => rng.range(0.0, 10.0),
                     "x0" | "y0" | "roll0" | "pitch0" | "yaw0" => rng.range(-0.5, 0.5),
                     "z0" => rng.range(0.0, 5.0),
+                    // Around the magnitude limit (1e50 is accepted, above it refused);
+                    // f64::MAX for arm_length and C_T once hung the allocation's SVD.
+                    _ if var.airframe && rng.chance(0.02) => {
+                        rng.pick(&[MAGNITUDE_LIMIT, 1.000_001e50, 1e51, 1e154, f64::MAX])
+                    }
                     _ if var.default != 0.0 => var.default * rng.range(0.8, 1.25),
                     _ => rng.range(0.0, 1.0),
                 };
@@ -489,7 +545,8 @@ impl F {
         match self {
             DoStep => 40,
             SetReal | GetReal => 20,
-            SetTime | SetContinuousStates | GetDerivatives | NewDiscreteStates => 10,
+            // SetInteger sets control_mode: often enough for the controlled paths.
+            SetTime | SetContinuousStates | GetDerivatives | NewDiscreteStates | SetInteger => 10,
             EnterEventMode | EnterContinuousTimeMode | EnterInitializationMode | ExitInitializationMode => 8,
             SetupExperiment => 6,
             FreeInstance => 1,
@@ -552,7 +609,7 @@ fn standard_allows(f: F, kind: Kind, st: St) -> bool {
     }
 }
 
-/// Where the FMU documents or shows a different choice (KNOWN D1-D3).
+/// Where the FMU documents or shows a different choice (KNOWN D1, D3).
 fn deviation(f: F, kind: Kind, st: St) -> Option<&'static str> {
     match (f, kind, st) {
         (SetTime, Kind::Me, St::Event) => Some("D1"),
@@ -561,7 +618,7 @@ fn deviation(f: F, kind: Kind, st: St) -> Option<&'static str> {
     }
 }
 
-/// What the generator must know about the last initialization to keep calls cheap.
+/// What the model must know about the last initialization: the cost of a step.
 #[derive(Clone, Copy, Debug)]
 struct InitInfo {
     controlled: bool,
@@ -578,13 +635,10 @@ impl InitInfo {
         max_step: 1e-6,
     };
 
-    /// Shortest time unit one call iterates over (s).
-    fn unit(&self) -> f64 {
-        if self.controlled {
-            self.max_step.min(self.period)
-        } else {
-            self.max_step
-        }
+    /// The work of a step of `h` seconds as the README counts it: RK4
+    /// sub-steps plus controller samples.
+    fn work(&self, h: f64) -> f64 {
+        h / self.max_step + if self.controlled { h / self.period } else { 0.0 }
     }
 }
 
@@ -716,6 +770,9 @@ impl Watch {
 struct Expect {
     allowed: Vec<fmi2Status>,
     why: String,
+    /// On fmi2Error, with logStatusError on: some message of status fmi2Error
+    /// contains every one of these (the reason the model predicts).
+    says: Vec<String>,
 }
 
 impl Expect {
@@ -723,16 +780,25 @@ impl Expect {
         Self {
             allowed: vec![status],
             why: why.into(),
+            says: vec![],
         }
     }
     fn any(allowed: &[fmi2Status], why: impl Into<String>) -> Self {
         Self {
             allowed: allowed.to_vec(),
             why: why.into(),
+            says: vec![],
         }
     }
     fn error(why: impl Into<String>) -> Self {
         Self::only(fmi2Error, why)
+    }
+    /// fmi2Error, with a message that contains each of `says`.
+    fn refusal(why: impl Into<String>, says: &[&str]) -> Self {
+        Self {
+            says: says.iter().map(|s| s.to_string()).collect(),
+            ..Self::error(why)
+        }
     }
     fn ok() -> Self {
         Self::only(fmi2OK, "legal call, valid arguments")
@@ -765,7 +831,8 @@ impl VrArgs {
 struct Fuzz {
     rng: Rng,
     seed: u64,
-    strict: bool,
+    /// `FMI_FUZZ_STRICT`: "1" (every KNOWN case) or a list of ids ("H4,B5").
+    strict: String,
     table: Table,
     guid: CString,
     insts: Vec<Inst>,
@@ -777,6 +844,10 @@ struct Fuzz {
     stats: BTreeMap<F, [u64; 5]>,
     visits: BTreeMap<(Kind, St), u64>,
     known: BTreeMap<&'static str, u64>,
+    /// How often each refusal path (and other rare path) was reached.
+    reached: BTreeMap<&'static str, u64>,
+    /// FNV-1a of every call made and every status returned (pointers left out).
+    digest: u64,
     watch: Arc<Watch>,
     /// Description of the call under way.
     current: String,
@@ -798,7 +869,7 @@ fn bool_ok(b: fmi2Boolean) -> bool {
 }
 
 impl Fuzz {
-    fn new(seed: u64, strict: bool, watch: Arc<Watch>) -> Self {
+    fn new(seed: u64, strict: String, watch: Arc<Watch>) -> Self {
         Self {
             rng: Rng(seed),
             seed,
@@ -814,6 +885,8 @@ impl Fuzz {
             stats: BTreeMap::new(),
             visits: BTreeMap::new(),
             known: BTreeMap::new(),
+            reached: BTreeMap::new(),
+            digest: 0xcbf2_9ce4_8422_2325,
             watch,
             current: String::new(),
         }
@@ -823,6 +896,7 @@ impl Fuzz {
 
     fn begin(&mut self, description: String) {
         self.calls += 1;
+        self.digest = digest_text(self.digest, &description);
         self.current = format!("#{} {description}", self.calls);
         let mut tail = self.watch.tail.lock().unwrap();
         if tail.len() >= self.watch.tail_len {
@@ -842,18 +916,35 @@ impl Fuzz {
     fn fail(&self, what: &str) -> ! {
         panic!(
             "\nfmi_fuzz FAILED: {what}\n  at call {}\n  seed {} (reproduce: FMI_FUZZ_SEED={} FMI_FUZZ_CALLS={}{} \
-             cargo test --release --test fmi_fuzz -- --nocapture)\n  last calls:\n{}",
+             cargo test --test fmi_fuzz -- --nocapture)\n  last calls:\n{}",
             self.current,
             self.seed,
             self.seed,
             self.calls,
-            if self.strict { " FMI_FUZZ_STRICT=1" } else { "" },
+            strict_env(&self.strict),
             self.watch.tail_text()
         )
     }
 
+    /// Whether the known case `id` is checked against the standard (not avoided).
+    fn strict(&self, id: &str) -> bool {
+        self.strict == "1" || self.strict.split(',').any(|s| s.trim() == id)
+    }
+
     fn known(&mut self, id: &'static str) {
         *self.known.entry(id).or_default() += 1;
+    }
+
+    /// Counts a path the run must reach (asserted at the end).
+    fn reach(&mut self, path: &'static str) {
+        debug_assert!(PATHS.contains(&path), "{path} is not in PATHS");
+        *self.reached.entry(path).or_default() += 1;
+    }
+
+    /// Counts a returned status (index 0..=4: OK .. Fatal) of `f`, into the digest too.
+    fn tally(&mut self, f: F, k: usize) {
+        self.stats.entry(f).or_default()[k] += 1;
+        self.digest = fnv1a64_from(self.digest, &[f as u8, k as u8]);
     }
 
     /// The state-machine verdict for `f` on instance `i`: None if legal, else
@@ -863,7 +954,7 @@ impl Fuzz {
         let mut legal = standard_allows(f, kind, st);
         if let Some(id) = deviation(f, kind, st) {
             self.known(id);
-            if !self.strict {
+            if !self.strict(id) {
                 legal = !legal;
             }
         }
@@ -873,7 +964,7 @@ impl Fuzz {
     /// Checks a returned status and what was logged, for a call on instance `i`.
     fn check(&mut self, f: F, i: Option<usize>, status: fmi2Status, expect: &Expect) -> Vec<Msg> {
         self.end();
-        self.stats.entry(f).or_default()[(status as usize).min(4)] += 1;
+        self.tally(f, (status as usize).min(4));
         let messages = i.map(|i| self.insts[i].log.take()).unwrap_or_default();
         if status == fmi2Fatal {
             self.fail(&format!(
@@ -892,6 +983,19 @@ impl Fuzz {
         }
         if let Some(i) = i {
             self.check_log(f, i, status, &messages);
+            let says = &expect.says;
+            if status == fmi2Error && !says.is_empty() && self.insts[i].logs(3) {
+                let said = messages
+                    .iter()
+                    .any(|m| m.status == 3 && says.iter().all(|s| m.text.contains(s.as_str())));
+                if !said {
+                    self.fail(&format!(
+                        "{} returned fmi2Error ({}) without a message saying {says:?}; logged: {messages:?}",
+                        f.name(),
+                        expect.why
+                    ));
+                }
+            }
         }
         messages
     }
@@ -1171,7 +1275,7 @@ impl Fuzz {
         self.end();
         // SAFETY: the FMU returns a pointer to a static NUL-terminated string.
         let got = unsafe { CStr::from_ptr(got) }.to_str().unwrap_or("<not UTF-8>");
-        self.stats.entry(f).or_default()[0] += 1;
+        self.tally(f, 0);
         if got != want {
             self.fail(&format!("{} returned {got:?}, not {want:?}", f.name()));
         }
@@ -1249,7 +1353,7 @@ impl Fuzz {
             )
         };
         self.end();
-        self.stats.entry(Instantiate).or_default()[if c.is_null() { 3 } else { 0 }] += 1;
+        self.tally(Instantiate, if c.is_null() { 3 } else { 0 });
         let messages = log.take();
         if c.is_null() == expected {
             self.fail(&format!(
@@ -1283,13 +1387,10 @@ impl Fuzz {
         };
         self.insts.push(inst);
         let i = self.insts.len() - 1;
-        let mut messages = messages;
-        let before = messages.len();
-        if !self.strict {
-            messages.retain(|m| m.text != "fmi2Reset: instantiated");
-        }
-        if messages.len() < before {
-            self.known("B1");
+        // Each message names fmi2Instantiate (check_log), also the logEvents
+        // line that loggingOn = true produces.
+        if on && messages.iter().any(|m| m.category == "logEvents") {
+            self.reach("fmi2Instantiate logged an event (loggingOn)");
         }
         self.check_log(Instantiate, i, fmi2OK, &messages);
         self.agree(Instantiate, i);
@@ -1305,7 +1406,7 @@ impl Fuzz {
         // SAFETY: a live instance, freed exactly once; nothing uses it after.
         unsafe { fmi2FreeInstance(inst.c) };
         self.end();
-        self.stats.entry(FreeInstance).or_default()[0] += 1;
+        self.tally(FreeInstance, 0);
         let messages = inst.log.take();
         if messages.iter().any(|m| m.status > 0) {
             self.fail(&format!("fmi2FreeInstance logged a problem: {messages:?}"));
@@ -1477,33 +1578,29 @@ impl Fuzz {
 
     fn op_setup_experiment(&mut self, i: usize) {
         let illegal = self.gate(SetupExperiment, i);
-        let kind = self.insts[i].m.kind;
         let rng = &mut self.rng;
         let tolerance_defined = rng.pick(&[FMI2_FALSE, FMI2_TRUE]);
         let tolerance = rng.pick(&[1e-6, 0.0, -1.0, f64::NAN, f64::INFINITY, 5e-324]);
-        let mut start = match rng.below(10) {
+        let start = match rng.below(10) {
             0..=4 => 0.0,
             5 => rng.pick(&[1.0, -5.0, 1e6, -1e6, 1e9, 5e-324, -0.0]),
-            6 => rng.pick(&[1e308, -1e308, 1e15, f64::MAX]),
+            // Where control_period 1e-3 is below the time's resolution (from ~1e13).
+            6 => rng.pick(&[1e308, -1e308, 1e13, 1e15, 1e18, f64::MAX]),
             7 => non_finite(rng),
             _ => rng.range(-100.0, 100.0),
         };
         let stop_defined = rng.pick(&[FMI2_FALSE, FMI2_TRUE, FMI2_TRUE]);
-        let stop_kind = rng.below(6);
+        let stop_kind = rng.below(7);
         let (stop_a, stop_b) = (rng.range(0.0, 5.0), rng.range(5.0, 1000.0));
-        let stop_special = rng.pick(&[f64::NAN, -f64::INFINITY, 1e308]);
-        // KNOWN H2: in Model Exchange a huge start time makes the sample clock
-        // stand still (start + k * period rounds to start).
-        if kind == Kind::Me && start.is_finite() && start.abs() > 1e9 && !self.strict {
-            self.known("H2");
-            start = 1e9;
-        }
+        let stop_special = rng.pick(&[f64::NAN, -f64::INFINITY, 1e308, 1e308]);
         let stop = match stop_kind {
             0 => start + stop_a,
             1 => start + stop_b,
             2 => start,
             3 => f64::INFINITY,
             4 => start - 1.0 - start.abs() * 1e-3,
+            // Far enough for a step beyond the work limit.
+            5 => start + 1e12,
             _ => stop_special,
         };
         let stop_ok = stop_defined == FMI2_FALSE || (!stop.is_nan() && stop >= start);
@@ -1517,8 +1614,10 @@ impl Fuzz {
         let expect = illegal.unwrap_or_else(|| {
             if valid {
                 Expect::ok()
+            } else if !start.is_finite() {
+                Expect::refusal("startTime not finite", &["startTime"])
             } else {
-                Expect::error("startTime not finite or stopTime < startTime")
+                Expect::refusal("stopTime < startTime", &["stopTime"])
             }
         });
         self.check(SetupExperiment, Some(i), status, &expect);
@@ -1527,6 +1626,29 @@ impl Fuzz {
             m.start = start;
             m.stop = (stop_defined != FMI2_FALSE).then_some(stop);
         }
+    }
+
+    /// Building the model from the current parameters (fmi2ExitInitializationMode,
+    /// or a read in Initialization Mode after a change) must fail if an airframe
+    /// parameter exceeds `MAGNITUDE_LIMIT`; the message says so unless an
+    /// earlier check (z0 < 0 with ground contact) speaks first.
+    fn too_large(&self, i: usize) -> Option<Expect> {
+        let values = self.insts[i].m.values.as_ref()?;
+        let table = &self.table;
+        let name = table
+            .vars
+            .iter()
+            .zip(values)
+            .find(|(v, x)| v.airframe && x.abs() > MAGNITUDE_LIMIT)
+            .map(|(v, _)| v.name.clone())?;
+        let ground = values[table.index_of("ground_contact")] != 0.0;
+        let z0_first = ground && values[table.index_of("z0")] < 0.0;
+        let why = format!("an airframe parameter ({name}, perhaps others) exceeds 1e50 in magnitude");
+        Some(if z0_first {
+            Expect::error(why)
+        } else {
+            Expect::refusal(why, &["exceeds 1e50"])
+        })
     }
 
     /// The functions without arguments (besides the instance).
@@ -1544,17 +1666,23 @@ impl Fuzz {
             EnterContinuousTimeMode => fmi2EnterContinuousTimeMode(c),
             _ => unreachable!(),
         };
+        let too_large = self.too_large(i);
         let m = &self.insts[i].m;
         let expect = illegal.unwrap_or_else(|| match f {
             // Default parameters: the paper's inertia (Izz > Ixx + Iyy) is a warning.
             ExitInitializationMode if !m.dirty => Expect::only(fmi2Warning, "default parameters"),
+            ExitInitializationMode if too_large.is_some() => too_large.unwrap(),
             ExitInitializationMode => Expect::any(
                 &[fmi2OK, fmi2Warning, fmi2Error],
                 "changed parameters may be invalid or implausible",
             ),
             _ => Expect::ok(),
         });
+        let refused_large = expect.why.starts_with("an airframe parameter");
         self.check(f, Some(i), status, &expect);
+        if refused_large {
+            self.reach("fmi2ExitInitializationMode refused an airframe parameter above 1e50");
+        }
         if status > fmi2Warning {
             return;
         }
@@ -1641,10 +1769,14 @@ impl Fuzz {
                 ),
             }
         };
+        let too_large = self.too_large(i);
         let m = &self.insts[i].m;
         let expect = illegal.unwrap_or_else(|| {
             if !a.nulls_ok() {
                 Expect::error("NULL array with n > 0")
+            } else if let Some(refusal) = too_large.filter(|_| m.st == St::Init && m.dirty) {
+                // Reading in Initialization Mode rebuilds the model from the parameters.
+                refusal
             } else if m.st == St::Init && m.dirty {
                 // Reading in Initialization Mode rebuilds the model from the
                 // parameters, which may be invalid.
@@ -1691,29 +1823,23 @@ impl Fuzz {
         }
     }
 
-    /// Whether `var` may be written now: (by the standard, by the FMU).
-    fn writable(&self, var: &Var, st: St) -> (bool, bool) {
-        let fmu = match var.causality {
-            Causality::Output | Causality::Local => false,
-            Causality::Input => true,
-            Causality::Parameter => {
-                matches!(st, St::Instantiated | St::Init) || (var.tunable && st != St::Continuous)
-            }
-        };
+    /// Whether the standard lets `var` be written in state `st` (FMI 2.0.x,
+    /// the notes of the tables in 3.2.3 and 4.2.4).
+    fn writable(var: &Var, st: St) -> bool {
         let input = var.causality == Causality::Input;
         let parameter = var.causality == Causality::Parameter;
-        let standard = match st {
+        match st {
             // Note 1: not constant, initial exact or approx (parameters, inputs).
             St::Instantiated => var.settable(),
             // Note 3: initial exact (parameters), or inputs.
             St::Init => var.settable(),
             // Notes 4 and 6: inputs, tunable parameters.
             St::StepComplete | St::Event => input || (parameter && var.tunable),
-            // Note 5: continuous inputs and continuous-time states.
-            St::Continuous => input || var.is_state,
+            // Note 5: inputs of variability continuous (not parameters, not
+            // states: those are set with fmi2SetContinuousStates).
+            St::Continuous => input && var.continuous,
             _ => false,
-        };
-        (standard, fmu)
+        }
     }
 
     fn op_set(&mut self, f: F, i: usize) {
@@ -1729,7 +1855,7 @@ impl Fuzz {
         let writable: Vec<u32> = (0..self.table.vars.len())
             .filter(|&k| {
                 let v = &self.table.vars[k];
-                v.base == base && self.writable(v, st).1
+                v.base == base && Self::writable(v, st)
             })
             .map(|k| self.table.vars[k].vr)
             .collect();
@@ -1740,57 +1866,33 @@ impl Fuzz {
         }
         let mut values = vec![];
         let mut all_valid = a.refs_valid;
-        let mut deviations = vec![];
+        // A tunable parameter in Continuous-Time Mode is refused (note 5), and
+        // nothing else is wrong with the call.
+        let mut tunable_refused = false;
+        let mut other_problem = !a.refs_valid;
         for &vr in &a.vrs {
             let Some(index) = self.table.find(base, vr) else {
                 values.push(finite_f64(&mut self.rng));
                 continue;
             };
             let var = &self.table.vars[index];
-            let (standard, fmu) = self.writable(var, st);
-            let mut writable = fmu;
-            if standard != fmu {
-                deviations.push(if fmu { "D4" } else { "D5" });
-                if self.strict {
-                    writable = standard;
-                }
+            let writable = Self::writable(var, st);
+            if !writable && st == St::Continuous && var.tunable {
+                tunable_refused = true;
+            } else if !writable {
+                other_problem = true;
             }
             let good = self.rng.chance(0.85);
             let value = match (good, self.table.invalid_value(&mut self.rng, var)) {
                 (false, Some(bad)) => {
                     all_valid = false;
+                    other_problem = true;
                     bad
                 }
                 _ => self.table.valid_value(&mut self.rng, var),
             };
             all_valid &= writable;
             values.push(value);
-        }
-        for id in deviations {
-            self.known(id);
-        }
-        // KNOWN H6: arm_length * C_T overflowing makes the allocation matrix
-        // infinite, and the next initialization never returns.
-        if base == Base::Real && all_valid && !self.strict && a.n <= 16 {
-            let (l, ct) = (self.table.index_of("arm_length"), self.table.index_of("C_T"));
-            let current = self.insts[i].m.values.clone();
-            let current = current.unwrap_or_else(|| self.table.vars.iter().map(|v| v.default).collect());
-            let (mut vl, mut vct) = (current[l], current[ct]);
-            for (&vr, &x) in a.vrs.iter().zip(&values) {
-                match self.table.find(Base::Real, vr) {
-                    Some(k) if k == l => vl = x,
-                    Some(k) if k == ct => vct = x,
-                    _ => {}
-                }
-            }
-            if !(vl * vct).is_finite() {
-                self.known("H6");
-                for (&vr, x) in a.vrs.iter().zip(values.iter_mut()) {
-                    if let Some(k) = self.table.find(Base::Real, vr).filter(|&k| k == l || k == ct) {
-                        *x = self.table.vars[k].default;
-                    }
-                }
-            }
         }
         let buffer = if a.n > 16 { 0 } else { a.n };
         let reals: Vec<f64> = values.clone();
@@ -1820,13 +1922,22 @@ impl Fuzz {
         let expect = illegal.unwrap_or_else(|| {
             if !a.nulls_ok() {
                 Expect::error("NULL array with n > 0")
+            } else if tunable_refused && !other_problem {
+                Expect::refusal(
+                    "a tunable parameter in Continuous-Time Mode",
+                    &["cannot change in state ContinuousTimeMode"],
+                )
             } else if !all_valid {
                 Expect::error("unknown reference, not writable now, or an invalid value")
             } else {
                 Expect::ok()
             }
         });
+        let tunable = expect.why.starts_with("a tunable");
         self.check(f, Some(i), status, &expect);
+        if tunable {
+            self.reach("fmi2SetReal refused a tunable parameter in Continuous-Time Mode");
+        }
         if status != fmi2OK {
             return;
         }
@@ -2237,7 +2348,6 @@ impl Fuzz {
 
     fn op_deserialize(&mut self, i: usize) {
         let illegal = self.gate(DeSerializeFMUstate, i);
-        let illegal_none = illegal.is_none();
         let (bytes, loads, snap) = self.gen_bytes();
         let (null_slot, existing) = self.gen_slot();
         if existing.is_none() && self.saved.len() >= MAX_SAVED && !null_slot {
@@ -2284,26 +2394,15 @@ impl Fuzz {
                 Expect::error("no bytes")
             } else {
                 match loads {
-                    // KNOWN B2: a state whose model went non-finite serializes
-                    // but does not deserialize.
-                    Some(true) if !self.strict => Expect::any(&[fmi2OK, fmi2Error], "valid bytes (B2)"),
+                    // Whatever the FMU serialized loads again, also a state
+                    // whose motion overflowed.
                     Some(true) => Expect::ok(),
                     Some(false) => Expect::error("corrupt bytes"),
                     None => Expect::any(&[fmi2OK, fmi2Error], "re-checksummed mutated bytes"),
                 }
             }
         });
-        let messages = self.check(DeSerializeFMUstate, Some(i), status, &expect);
-        let plain = !bytes_null && !null_slot && size > 0 && loads == Some(true);
-        if status != fmi2OK && plain && illegal_none {
-            if !messages
-                .iter()
-                .any(|m| m.text.contains("invalid FMU state") && m.text.contains("not finite"))
-            {
-                self.fail(&format!("valid bytes refused: {messages:?}"));
-            }
-            self.known("B2");
-        }
+        self.check(DeSerializeFMUstate, Some(i), status, &expect);
         if status != fmi2OK {
             if slot != before {
                 self.fail("a failed fmi2DeSerializeFMUstate changed *FMUstate");
@@ -2432,20 +2531,24 @@ impl Fuzz {
 
     fn op_new_discrete_states(&mut self, i: usize) {
         let illegal = self.gate(NewDiscreteStates, i);
-        if illegal.is_none() && !self.strict {
-            let m = &self.insts[i].m;
-            let info = m.info();
-            let samples = if info.controlled {
-                (m.time - m.clock) / info.period
-            } else {
-                0.0
-            };
+        let m = &self.insts[i].m;
+        let init = m.info();
+        // The sample index the event iteration would reach (if the sample
+        // clock started at startTime): 2^64 or more is KNOWN B4.
+        let index = (m.time.max(m.clock) - m.start) / init.period;
+        let saturated = init.controlled && index >= 1.8e19;
+        let missed = if init.controlled {
+            (m.time - m.clock) / init.period
+        } else {
+            0.0
+        };
+        if illegal.is_none() {
             let skip = if m.crafted {
                 Some("H4")
             } else {
-                (samples > COST_CAP).then_some("H2")
+                saturated.then_some("B4")
             };
-            if let Some(id) = skip {
+            if let Some(id) = skip.filter(|&id| !self.strict(id)) {
                 self.known(id);
                 return;
             }
@@ -2478,7 +2581,7 @@ impl Fuzz {
         if status != fmi2OK {
             return;
         }
-        let m = &self.insts[i].m;
+        let m = self.insts[i].m.clone();
         let flags = [
             info.newDiscreteStatesNeeded,
             info.terminateSimulation,
@@ -2489,13 +2592,50 @@ impl Fuzz {
         if !flags.iter().all(|&b| bool_ok(b)) {
             self.fail(&format!("fmi2NewDiscreteStates wrote non-boolean flags {info:?}"));
         }
+        let next = info.nextEventTime;
+        // From crafted bytes (strict H4 only), the time is the FMU's.
+        let (now, start) = if m.crafted {
+            let now = self.actual(i).1;
+            (now, now)
+        } else {
+            (m.time, m.start)
+        };
         if info.nextEventTimeDefined == FMI2_TRUE
-            && info.nextEventTime.partial_cmp(&m.time) != Some(std::cmp::Ordering::Greater)
+            && next.partial_cmp(&now) != Some(std::cmp::Ordering::Greater)
         {
-            self.fail(&format!(
-                "fmi2NewDiscreteStates: nextEventTime {:e} is not after the time {:e}",
-                info.nextEventTime, m.time
-            ));
+            // KNOWN B3: equal to the time up to rounding, where the control
+            // period is below the time's resolution.
+            let rounding = 4.0 * f64::EPSILON * now.abs().max(start.abs());
+            if !self.strict("B3") && next >= now - rounding {
+                self.known("B3");
+            } else {
+                self.fail(&format!(
+                    "fmi2NewDiscreteStates: nextEventTime {next:e} is not after the time {now:e}"
+                ));
+            }
+        }
+        if m.crafted {
+            return self.resync(i);
+        }
+        // A jump over missed samples runs one sample, at the latest instant:
+        // the next sample is at most one period after the latest time reached.
+        if info.nextEventTimeDefined == FMI2_TRUE {
+            let latest = m.time.max(m.clock);
+            let slack = 1e-6 * init.period + 8.0 * f64::EPSILON * (latest.abs() + m.start.abs());
+            let bound = latest + init.period + slack;
+            if !matches!(
+                next.partial_cmp(&bound),
+                Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+            ) {
+                self.fail(&format!(
+                    "fmi2NewDiscreteStates: nextEventTime {next:e} is more than one control_period ({:e}) \
+                     after the time {latest:e}",
+                    init.period
+                ));
+            }
+            if missed > COST_CAP {
+                self.reach("fmi2NewDiscreteStates after a jump over more than 2e4 samples");
+            }
         }
         if let Some(init) = m.init.filter(|_| !m.crafted) {
             if (info.nextEventTimeDefined == FMI2_TRUE) != init.controlled {
@@ -2555,20 +2695,16 @@ impl Fuzz {
             self.insts[i].m.info(),
         );
         let rng = &mut self.rng;
-        let mut t = match rng.below(10) {
+        // Far ahead (often, in control modes 1 and 2): the next event iteration
+        // runs one sample, not every one missed.
+        let jump = rng.chance(if info.controlled { 0.5 } else { 0.1 });
+        let t = match rng.below(10) {
+            _ if jump => clock.max(time) + info.period * 10f64.powf(rng.range(2.0, 12.0)),
             0 => non_finite(rng),
             1 => finite_f64(rng),
             2 => time,
             _ => clock.max(time) + rng.range(0.0, 0.05),
         };
-        let fallback = clock + rng.range(0.0, COST_CAP / 4.0) * info.period;
-        // KNOWN H2: a jump far ahead makes the next event iteration run every
-        // missed controller sample.
-        let ahead = (t - clock) / info.period;
-        if t.is_finite() && info.controlled && ahead > COST_CAP / 2.0 && !self.strict {
-            self.known("H2");
-            t = fallback;
-        }
         let c = self.insts[i].c;
         self.begin(format!("fmi2SetTime(i{}, {t:e})", self.insts[i].id));
         let status = fmi2SetTime(c, t);
@@ -2576,7 +2712,7 @@ impl Fuzz {
             if t.is_finite() {
                 Expect::ok()
             } else {
-                Expect::error("time not finite")
+                Expect::refusal("time not finite", &["not finite"])
             }
         });
         self.check(SetTime, Some(i), status, &expect);
@@ -2605,7 +2741,7 @@ impl Fuzz {
                 _ => rng.range(-2.0, 2.0),
             })
             .collect();
-        let finite = match rng.below(8) {
+        let finite = match rng.below(9) {
             0 if !x.is_empty() => {
                 let k = rng.below(x.len());
                 x[k] = non_finite(rng);
@@ -2620,6 +2756,13 @@ impl Fuzz {
                 x.iter_mut().for_each(|v| *v = 0.0);
                 true
             }
+            // The quaternion scaled around the refusal threshold (norm 1e-12),
+            // to a denormal, or so far that its norm overflows.
+            3 if x.len() >= 10 => {
+                let scale = rng.pick(&[1e-14, 1e-13, 1e-11, 1e-6, 5e-324, 1e200]);
+                x[6..10].iter_mut().for_each(|q| *q *= scale);
+                true
+            }
             _ => true,
         };
         let c = self.insts[i].c;
@@ -2631,17 +2774,31 @@ impl Fuzz {
         ));
         // SAFETY: NULL or `n` elements.
         let status = unsafe { fmi2SetContinuousStates(c, if is_null { null() } else { x.as_ptr() }, n) };
-        // A quaternion of zero norm is no attitude: refused (formerly KNOWN B2).
-        let zero_quaternion =
-            n == NX && !is_null && x[6..10].iter().map(|q| q * q).sum::<f64>().sqrt() <= 1e-12;
+        // A quaternion of zero norm (below 1e-12) is no attitude: refused.
+        // Its largest component decides, away from the threshold: norm <= 2 max|q|.
+        let largest = if x.len() >= 10 {
+            x[6..10].iter().fold(0.0f64, |m, q| m.max(q.abs()))
+        } else {
+            1.0
+        };
+        let zero_quaternion = largest <= 0.5e-12;
+        let near_zero = !zero_quaternion && largest <= 1e-12;
         let expect = illegal.unwrap_or_else(|| {
-            if n != NX || is_null || !finite || zero_quaternion {
-                Expect::error("wrong nx, NULL, a non-finite state, or a zero quaternion")
+            if n != NX || is_null || !finite {
+                Expect::error("wrong nx, NULL, or a non-finite state")
+            } else if zero_quaternion {
+                Expect::refusal("a zero quaternion", &["zero norm"])
+            } else if near_zero {
+                Expect::any(&[fmi2OK, fmi2Error], "a quaternion of norm about 1e-12")
             } else {
                 Expect::ok()
             }
         });
+        let refused_zero = expect.why == "a zero quaternion";
         self.check(SetContinuousStates, Some(i), status, &expect);
+        if refused_zero {
+            self.reach("fmi2SetContinuousStates refused a zero quaternion");
+        }
         if status == fmi2OK {
             self.insts[i].m.x = Some(x.try_into().unwrap());
         }
@@ -2690,6 +2847,9 @@ impl Fuzz {
         }
         if out.iter().any(|x| x.to_bits() == SENTINEL) {
             self.fail(&format!("{} did not write every element", f.name()));
+        }
+        if f == GetNominalsOfContinuousStates && self.insts[i].m.st == St::Instantiated {
+            self.reach("fmi2GetNominalsOfContinuousStates answered in Instantiated");
         }
         let m = &self.insts[i].m;
         match f {
@@ -2841,107 +3001,180 @@ impl Fuzz {
     fn op_do_step(&mut self, i: usize) {
         let illegal = self.gate(DoStep, i);
         let m = self.insts[i].m.clone();
-        if illegal.is_none() && m.crafted && !self.strict {
+        if illegal.is_none() && m.crafted && !self.strict("H4") {
             self.known("H4");
             return;
         }
-        let t = m.time;
+        // From crafted bytes (strict H4 only) the model knows nothing but what
+        // it reads from the FMU.
+        let t = if m.crafted { self.actual(i).1 } else { m.time };
         let info = m.info();
+        let strict = self.strict("B5");
         let rng = &mut self.rng;
         let scale = t.abs().max(1.0);
-        let (current, current_ok) = match rng.below(10) {
-            0..=7 => (t, true),
-            8 => (
-                t + rng.pick(&[-1.0, 1.0]) * scale * rng.pick(&[1e-3, 1.0, 1e3]),
-                false,
-            ),
+        let sign = rng.pick(&[-1.0, 1.0]);
+        // The communication point: the FMU's time; off by 1e-12 |t| (within the
+        // FMU's tolerance of 1e-9 |t|); off by more (refused whatever the step
+        // size); not finite.
+        let (current, offset) = match rng.below(20) {
+            0..=15 => (t, 0.0),
+            16 => (t + sign * scale * 1e-12, 1e-12),
+            17 => {
+                let offset = rng.pick(&[1e-7, 1e-3, 1.0, 1e3]);
+                (t + sign * scale * offset, offset)
+            }
             _ => (
                 rng.pick(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1e308]),
-                false,
+                f64::INFINITY,
             ),
         };
-        let current_ok = current_ok || current == t;
+        let current_ok = if current == t {
+            Some(true)
+        } else if !current.is_finite() || (current - t).abs() > 1e-8 * scale {
+            Some(false)
+        } else if (current - t).abs() <= 1e-10 * scale {
+            Some(true)
+        } else {
+            None
+        };
+        // Steps beyond the work limit: refused at no cost.
+        let beyond =
+            |rng: &mut Rng| WORK_LIMIT * rng.pick(&[1.000_001, 1.01, 2.0, 1e3, 1e12]) / info.work(1.0);
+        let huge_stop = m.stop.is_some_and(|stop| stop.abs() > 1e300);
         let mut h = match rng.below(20) {
+            // Where |stopTime| + h overflows (a tolerance of inf accepted such steps).
+            _ if huge_stop && rng.chance(0.2) => rng.pick(&[1e308, f64::MAX]),
             0..=9 => rng.pick(&[1e-3, 1e-2, 5e-324, 1e-12, 0.1, 2.5e-3]),
             10..=12 => rng.range(1e-4, 0.05),
             13 => rng.range(0.05, 2.0),
-            14..=16 => rng.pick(&[0.0, -0.0, -1e-3, f64::NAN, f64::INFINITY, f64::NEG_INFINITY]),
-            17 => rng.pick(&[1e308, 1e6, 1e3]),
+            14..=15 => rng.pick(&[0.0, -0.0, -1e-3, f64::NAN, f64::INFINITY, f64::NEG_INFINITY]),
+            16 => rng.pick(&[1e308, f64::MAX, f64::MAX, 1e100, 1e6, 1e3]),
+            17..=18 => beyond(rng),
             _ => match m.stop {
-                Some(stop) => stop - t + rng.pick(&[1.0, 1e-3 * scale, 1e308]),
+                Some(stop) => {
+                    stop - current + rng.pick(&[1.0, 1e-3 * scale, 1e308, f64::MAX, 0.0, -1e-9 * scale])
+                }
                 None => 1e-3,
             },
         };
         let no_set = rng.pick(&[FMI2_TRUE, FMI2_FALSE]);
-        let mut h_ok = h > 0.0 && h.is_finite();
-        // With a valid step, the known problems: a step too long to compute
-        // (H1), and a wrong communication point accepted because the time
-        // tolerance grows with the step size (H3).
-        let cost = h / info.unit();
-        let rejected_by_stop = |h: f64| m.stop.is_some_and(|s| current + h > s + 1e-6 * s.abs().max(1.0));
-        if h_ok && !self.strict {
-            // H5: |stopTime| + h overflows, the FMU's stop-time tolerance becomes
-            // inf, and a step past stopTime is accepted (and runs ~forever).
-            let overflow = m
-                .stop
-                .is_some_and(|s| !(s.abs() + h).is_finite() || !(t.abs() + h).is_finite());
-            if cost > COST_CAP && overflow {
-                self.known("H5");
-                h = info.unit() * COST_CAP * 0.5;
-            } else if current_ok && cost > COST_CAP && !rejected_by_stop(h) {
-                self.known("H1");
-                h = info.unit() * COST_CAP * 0.5;
-            }
-            if !current_ok && current.is_finite() && h > 1e2 {
-                self.known("H3");
-                h = 1e-3;
-            }
-        }
-        h_ok = h > 0.0 && h.is_finite();
-        let stop_verdict = match m.stop {
+        // KNOWN B5: the FMU's stopTime tolerance (1e-9 of |stopTime| or of the
+        // step) overflows where stopTime is within 1e-9 of f64::MAX: no step
+        // is refused as past stopTime there.
+        let b5 = |h: f64| {
+            m.stop
+                .is_some_and(|stop| !(stop + 1e-9 * stop.abs().max(h)).is_finite())
+        };
+        // Whether the stop time lets the step through: certainly, certainly not,
+        // or within the FMU's tolerance (None).
+        let stop_verdict = |h: f64| match m.stop {
             None => Some(true),
             Some(stop) => {
-                let past = current + h - stop;
-                if past <= 0.0 {
+                let end = current + h;
+                if end <= stop || (b5(h) && !strict) {
                     Some(true)
-                } else if past > 1e-6 * stop.abs().max(1.0) {
+                } else if end - stop > 1e-6 * stop.abs().max(h).max(1.0) {
                     Some(false)
                 } else {
                     None
                 }
             }
         };
+        let h_ok = |h: f64| h > 0.0 && h.is_finite();
+        let too_long = |h: f64| info.work(h) > WORK_LIMIT * (1.0 + 1e-9);
+        // Cost control: a step the FMU would carry out does at most COST_CAP
+        // work; in its place, a cheaper one or one beyond the limit.
+        let may_run = current_ok != Some(false) && h_ok(h) && stop_verdict(h) != Some(false);
+        if may_run && !too_long(h) && info.work(h) > COST_CAP {
+            h = if rng.chance(0.5) {
+                rng.range(0.1, 1.0) * COST_CAP / info.work(1.0)
+            } else {
+                beyond(rng)
+            };
+        }
+        let (h_ok, stop_verdict, too_long) = (h_ok(h), stop_verdict(h), too_long(h));
+        let end = current + h;
+        let past_b5 = h_ok && b5(h) && m.stop.is_some_and(|stop| end > stop);
+        let resolution = info.controlled && (end + info.period) - end <= 0.5 * info.period;
+        // The checks before the model steps are certain to pass, or to fail.
+        let passes = current_ok == Some(true) && h_ok && stop_verdict == Some(true);
         let c = self.insts[i].c;
         self.begin(format!(
-            "fmi2DoStep(i{}, {current:e}, {h:e}, {no_set}) [time {t:e}, stop {:?}]",
-            self.insts[i].id, m.stop
+            "fmi2DoStep(i{}, {current:e}, {h:e}, {no_set}) [time {t:e}, stop {:?}, work {:e}]",
+            self.insts[i].id,
+            m.stop,
+            info.work(h)
         ));
         let status = fmi2DoStep(c, current, h, no_set);
+        let legal = illegal.is_none();
+        if legal && past_b5 && current_ok == Some(true) {
+            self.known("B5");
+        }
         let expect = illegal.unwrap_or_else(|| {
-            if !current_ok || !h_ok || stop_verdict == Some(false) {
-                Expect::error("wrong communication point, step size, or past stopTime")
-            } else if info.controlled && (current + h + info.period) - (current + h) <= 0.5 * info.period {
-                // Refused: the controller's period is below the time's resolution there.
-                Expect::error("control_period below the resolution of the time")
-            } else if m.slopes || stop_verdict.is_none() {
-                // A ramped input may overflow (the step fails, the instance
-                // goes to Error); at stopTime within the tolerance either way.
-                Expect::any(
-                    &[fmi2OK, fmi2Error],
-                    "ramped inputs or at the stop-time tolerance",
+            if current_ok == Some(false) {
+                Expect::refusal("wrong communication point", &["currentCommunicationPoint"])
+            } else if !h_ok {
+                Expect::refusal("step size not finite and > 0", &["communicationStepSize"])
+            } else if m.crafted {
+                // Strict mode only (KNOWN H4): stop time and parameters unknown.
+                Expect::any(&[fmi2OK, fmi2Error], "restored from crafted bytes")
+            } else if stop_verdict == Some(false) {
+                Expect::refusal("past stopTime", &["stopTime"])
+            } else if !passes && (too_long || resolution) {
+                Expect::error("at the tolerance of the time or stopTime, and the step fails anyway")
+            } else if !passes {
+                Expect::any(&[fmi2OK, fmi2Error], "at the tolerance of the time or stopTime")
+            } else if too_long {
+                // Refused before any work is done: the instance goes to Error.
+                Expect::refusal(
+                    "more than 1e8 sub-steps and samples",
+                    &["use shorter communication steps"],
                 )
+            } else if resolution {
+                Expect::refusal(
+                    "control_period below the resolution of the time",
+                    &["below the resolution of the time"],
+                )
+            } else if m.slopes {
+                // A ramped input may overflow: the step fails, the instance goes to Error.
+                Expect::any(&[fmi2OK, fmi2Error], "ramped inputs")
             } else {
                 Expect::ok()
             }
         });
-        let legal = expect.why.starts_with("ramped") || expect.allowed == [fmi2OK];
-        let resolution = expect.why.starts_with("control_period");
         self.check(DoStep, Some(i), status, &expect);
+        if m.crafted && legal {
+            return self.resync(i);
+        }
         if status == fmi2OK {
-            self.insts[i].m.time = current + h;
-        } else if (legal && m.slopes || resolution) && self.actual(i).0 == "Error" {
-            // The model failed on a ramped input: the instance is unusable.
+            self.insts[i].m.time = end;
+            if offset > 0.0 && offset < 1e-9 {
+                self.reach("fmi2DoStep accepted a communication point off by 1e-12 |t|");
+            }
+            return;
+        }
+        if !legal {
+            return;
+        }
+        // A failure in the model's step (after the argument checks) leaves the
+        // instance in Error; so do the refusals of a step too long or too fine.
+        let in_model = passes && (too_long || resolution || m.slopes);
+        let unsure = !passes && current_ok != Some(false) && h_ok && stop_verdict != Some(false);
+        if in_model || (unsure && self.actual(i).0 == "Error") {
             self.insts[i].m.st = St::Error;
+        }
+        if passes && too_long {
+            self.reach("fmi2DoStep refused a step of more than 1e8 sub-steps and samples");
+        } else if passes && resolution {
+            self.reach("fmi2DoStep refused a step where control_period is below the time's resolution");
+        }
+        // Within the former tolerance of 1e-9 (|t| + h).
+        if current_ok == Some(false) && current.is_finite() && offset < 1e-6 && h_ok && h > 1e2 * scale {
+            self.reach("fmi2DoStep refused a communication point off by 1e-7 |t| with a step > 100 |t|");
+        }
+        let overflows = m.stop.is_some_and(|stop| !(stop.abs() + h).is_finite());
+        if current_ok == Some(true) && h_ok && stop_verdict == Some(false) && overflows {
+            self.reach("fmi2DoStep refused a step past stopTime where |stopTime| + h overflows");
         }
     }
 
@@ -3016,14 +3249,63 @@ const CATEGORY_C: [&CStr; 6] = [
 
 /// 64-bit FNV-1a (written here, not taken from the crate).
 fn fnv1a64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+    fnv1a64_from(0xcbf2_9ce4_8422_2325, bytes)
+}
+
+/// FNV-1a of `bytes`, continuing from `hash`.
+fn fnv1a64_from(hash: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(hash, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
     })
+}
+
+/// FNV-1a of a call's description without the pointers in it ("0x..."),
+/// which differ from run to run.
+fn digest_text(mut hash: u64, text: &str) -> u64 {
+    let bytes = text.as_bytes();
+    let mut k = 0;
+    while k < bytes.len() {
+        hash = (hash ^ u64::from(bytes[k])).wrapping_mul(0x0000_0100_0000_01b3);
+        if bytes[k] == b'0' && bytes.get(k + 1) == Some(&b'x') {
+            k += 2;
+            while k < bytes.len() && bytes[k].is_ascii_hexdigit() {
+                k += 1;
+            }
+        } else {
+            k += 1;
+        }
+    }
+    hash
+}
+
+/// The `FMI_FUZZ_STRICT=...` part of a command that reproduces a run.
+fn strict_env(strict: &str) -> String {
+    if strict.is_empty() {
+        String::new()
+    } else {
+        format!(" FMI_FUZZ_STRICT={strict}")
+    }
 }
 
 fn env<T: std::str::FromStr>(name: &str) -> Option<T> {
     std::env::var(name).ok().and_then(|v| v.trim().parse().ok())
 }
+
+/// The rare paths a run must reach (each counted by `Fuzz::reach`, asserted
+/// at the end): the refusals and fixes the FMU documents.
+const PATHS: [&str; 11] = [
+    "fmi2Instantiate logged an event (loggingOn)",
+    "fmi2ExitInitializationMode refused an airframe parameter above 1e50",
+    "fmi2SetReal refused a tunable parameter in Continuous-Time Mode",
+    "fmi2GetNominalsOfContinuousStates answered in Instantiated",
+    "fmi2NewDiscreteStates after a jump over more than 2e4 samples",
+    "fmi2SetContinuousStates refused a zero quaternion",
+    "fmi2DoStep accepted a communication point off by 1e-12 |t|",
+    "fmi2DoStep refused a communication point off by 1e-7 |t| with a step > 100 |t|",
+    "fmi2DoStep refused a step past stopTime where |stopTime| + h overflows",
+    "fmi2DoStep refused a step of more than 1e8 sub-steps and samples",
+    "fmi2DoStep refused a step where control_period is below the time's resolution",
+];
 
 #[test]
 fn fuzz_the_c_boundary() {
@@ -3034,13 +3316,20 @@ fn fuzz_the_c_boundary() {
             .unwrap_or_default();
         t.as_secs() ^ u64::from(t.subsec_nanos()) << 20
     });
-    let max_calls: Option<u64> = env("FMI_FUZZ_CALLS");
-    let strict = env::<u8>("FMI_FUZZ_STRICT") == Some(1);
+    let fixed_calls: Option<u64> = env("FMI_FUZZ_CALLS");
+    let strict: String = env("FMI_FUZZ_STRICT").unwrap_or_default();
     let watchdog: f64 = env("FMI_FUZZ_WATCHDOG").unwrap_or(30.0);
     println!(
-        "fmi_fuzz: seed {seed} (FMI_FUZZ_SEED), {seconds} s (FMI_FUZZ_SECONDS){}{}",
-        max_calls.map_or(String::new(), |n| format!(", at most {n} calls")),
-        if strict { ", strict" } else { "" }
+        "fmi_fuzz: seed {seed} (FMI_FUZZ_SEED), {}{}",
+        match fixed_calls {
+            Some(n) => format!("{n} calls (FMI_FUZZ_CALLS)"),
+            None => format!("{seconds} s (FMI_FUZZ_SECONDS) and at least {MIN_CALLS} calls"),
+        },
+        if strict.is_empty() {
+            String::new()
+        } else {
+            format!(", strict: {strict}")
+        }
     );
 
     let watch = Arc::new(Watch {
@@ -3052,6 +3341,7 @@ fn fuzz_the_c_boundary() {
     });
     // A call that never returns fails the run with its seed and calls.
     let dog = Arc::clone(&watch);
+    let strict_for_dog = strict.clone();
     std::thread::spawn(move || loop {
         std::thread::sleep(Duration::from_millis(250));
         let started = dog.started_ms.load(Ordering::Relaxed);
@@ -3062,27 +3352,42 @@ fn fuzz_the_c_boundary() {
                  (reproduce: FMI_FUZZ_SEED={seed} FMI_FUZZ_CALLS={}{})\n  last calls:\n{}",
                 dog.calls.load(Ordering::Relaxed),
                 dog.calls.load(Ordering::Relaxed),
-                if strict { " FMI_FUZZ_STRICT=1" } else { "" },
+                strict_env(&strict_for_dog),
                 dog.tail_text()
             );
             std::process::abort();
         }
     });
 
-    let mut fuzz = Fuzz::new(seed, strict, watch);
+    // The run: a fixed number of calls (reproducible: CI), or until the
+    // deadline but at least MIN_CALLS (local exploration).
+    let mut fuzz = Fuzz::new(seed, strict.clone(), Arc::clone(&watch));
+    let checkpoint_at = fixed_calls.map_or(REPRO_CALLS, |n| n.min(REPRO_CALLS));
+    let mut checkpoint = (checkpoint_at == 0).then_some((0, fuzz.digest));
     let start = Instant::now();
     let deadline = start + Duration::from_secs_f64(seconds);
-    while Instant::now() < deadline && max_calls.map_or(true, |n| fuzz.calls < n) {
+    loop {
+        let more = match fixed_calls {
+            Some(n) => fuzz.calls < n,
+            None => fuzz.calls < MIN_CALLS || Instant::now() < deadline,
+        };
+        if !more {
+            break;
+        }
         fuzz.step();
+        if checkpoint.is_none() && fuzz.calls >= checkpoint_at {
+            checkpoint = Some((fuzz.calls, fuzz.digest));
+        }
     }
+    let (calls, digest) = (fuzz.calls, fuzz.digest);
     fuzz.teardown();
     let elapsed = start.elapsed().as_secs_f64();
 
     println!(
-        "fmi_fuzz: {} calls ({} of them probes) in {elapsed:.1} s: {:.0} calls/s, seed {seed}",
-        fuzz.calls,
+        "fmi_fuzz: {calls} calls ({} of them probes) in {elapsed:.1} s: {:.0} calls/s, seed {seed}, \
+         digest {digest:016x}",
         fuzz.probes,
-        fuzz.calls as f64 / elapsed
+        calls as f64 / elapsed
     );
     println!(
         "  {:<36} {:>8} {:>8} {:>8} {:>8}",
@@ -3105,20 +3410,61 @@ fn fuzz_the_c_boundary() {
         .map(|((k, s), n)| format!("{k:?}/{s:?} {n}"))
         .collect();
     println!("  calls per state: {}", visits.join(", "));
+    for path in PATHS {
+        println!(
+            "  reached x{}: {path}",
+            fuzz.reached.get(path).copied().unwrap_or_default()
+        );
+    }
     for (id, count) in &fuzz.known {
         let text = KNOWN.iter().find(|(k, _)| k == id).map_or("", |(_, t)| t);
         println!("  known {id} x{count}: {text}");
     }
-    // Enough calls: every function was called, and every one that can succeed did.
-    if fuzz.calls > 50_000 {
-        for f in ALL {
-            let s = fuzz.stats.get(&f).copied().unwrap_or_default();
-            assert!(s.iter().sum::<u64>() > 0, "{} was never called", f.name());
-            let never_ok = matches!(
-                f,
-                CancelStep | GetStatus | GetIntegerStatus | GetStringStatus | ExitInitializationMode
-            );
-            assert!(never_ok || s[0] > 0, "{} never returned fmi2OK", f.name());
+
+    // Coverage, whatever the run's length: every function was called, every
+    // one that can succeed did, and every documented refusal path was reached.
+    let short = format!(
+        "in {calls} calls (seed {seed}{})",
+        if fixed_calls.is_some_and(|n| n < MIN_CALLS) {
+            format!("; FMI_FUZZ_CALLS below {MIN_CALLS} may be too few")
+        } else {
+            String::new()
         }
+    );
+    for f in ALL {
+        let s = fuzz.stats.get(&f).copied().unwrap_or_default();
+        assert!(s.iter().sum::<u64>() > 0, "{} was never called {short}", f.name());
+        let never_ok = matches!(
+            f,
+            CancelStep | GetStatus | GetIntegerStatus | GetStringStatus | ExitInitializationMode
+        );
+        assert!(never_ok || s[0] > 0, "{} never returned fmi2OK {short}", f.name());
     }
+    let initialized = fuzz.stats.get(&ExitInitializationMode).map_or(0, |s| s[0] + s[1]);
+    assert!(
+        initialized > 0,
+        "fmi2ExitInitializationMode never succeeded {short}"
+    );
+    for path in PATHS {
+        assert!(fuzz.reached.contains_key(path), "never reached: {path} {short}");
+    }
+
+    // Reproducibility: the same seed and count make the same calls with the
+    // same statuses (a second, short run against the first one's digest there).
+    let (at, expected) = checkpoint.expect("the run made at least the checkpoint's calls");
+    let mut again = Fuzz::new(seed, strict, watch);
+    while again.calls < checkpoint_at {
+        again.step();
+    }
+    let repeated = (again.calls, again.digest);
+    again.teardown();
+    println!(
+        "fmi_fuzz: digest {expected:016x} after {at} calls, {:016x} when repeated",
+        repeated.1
+    );
+    assert_eq!(
+        repeated,
+        (at, expected),
+        "seed {seed} did not repeat its first {at} calls and statuses (calls, digest)"
+    );
 }
