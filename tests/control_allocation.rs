@@ -6,6 +6,7 @@ use hexacopter::control::ControlAllocator;
 use hexacopter::model::{Airframe, Allocation, Wrench, HEXA_X, ROTOR_COUNT};
 use nalgebra::{Matrix4, Vector3};
 use proptest::prelude::*;
+use proptest::test_runner::{RngSeed, TestCaseError};
 
 fn airframe() -> Airframe {
     Airframe::paper_table3()
@@ -191,25 +192,130 @@ fn non_finite_requests_are_safe() {
     }
 }
 
+/// Wrenches built from rotor speeds inside the limits are feasible by
+/// construction and come back exactly.
+fn check_feasible_wrench_is_reproduced(speeds: [f64; ROTOR_COUNT]) -> Result<(), TestCaseError> {
+    let a = airframe();
+    let alloc = allocator();
+    let request = allocation(&a).wrench(&speeds);
+    let out = alloc.allocate(&request);
+    // A^+ u may leave the box (about 40 % of such wrenches do); the
+    // null-space redistribution must still find speeds that produce u.
+    prop_assert!(
+        out.roll_pitch_scale > 1.0 - 1e-9 && out.yaw_scale > 1.0 - 1e-9,
+        "{:?}",
+        out
+    );
+    for ((got, want), s) in components(&out.wrench)
+        .iter()
+        .zip(components(&request))
+        .zip(scale())
+    {
+        prop_assert!((got - want).abs() <= 1e-9 * s, "{} vs {}", got, want);
+    }
+    assert_speeds_valid(&out.rotor_speeds);
+    Ok(())
+}
+
+/// Around hover, moderate torques are always feasible: exact to 1e-9 relative.
+fn check_moderate_wrench_around_hover_is_exact(
+    thrust: f64,
+    roll: f64,
+    pitch: f64,
+    yaw: f64,
+) -> Result<(), TestCaseError> {
+    let request = Wrench {
+        thrust,
+        torque: Vector3::new(roll, pitch, yaw),
+    };
+    let out = allocator().allocate(&request);
+    prop_assert_eq!((out.roll_pitch_scale, out.yaw_scale), (1.0, 1.0));
+    for (got, want) in components(&out.wrench).iter().zip(components(&request)) {
+        prop_assert!(
+            (got - want).abs() <= 1e-9 * want.abs().max(1e-3),
+            "{} vs {}",
+            got,
+            want
+        );
+    }
+    Ok(())
+}
+
+/// Any request, however wild: finite speeds in [0, w_max]; thrust kept
+/// whenever it is feasible on its own; roll/pitch kept before yaw.
+fn check_any_request_is_safe_and_prioritized(
+    thrust: f64,
+    roll: f64,
+    pitch: f64,
+    yaw: f64,
+) -> Result<(), TestCaseError> {
+    let alloc = allocator();
+    let out = alloc.allocate(&Wrench {
+        thrust,
+        torque: Vector3::new(roll, pitch, yaw),
+    });
+    assert_speeds_valid(&out.rotor_speeds);
+    let expected_thrust = thrust.clamp(0.0, alloc.thrust_max());
+    prop_assert!((out.wrench.thrust - expected_thrust).abs() <= 1e-9 * alloc.thrust_max());
+    // Yaw never takes room from roll/pitch: asking for yaw as well never
+    // leaves less roll/pitch than asking for none (it may leave more, where
+    // the requested yaw happens to make room).
+    let without_yaw = alloc.allocate(&Wrench {
+        thrust,
+        torque: Vector3::new(roll, pitch, 0.0),
+    });
+    prop_assert!(
+        out.roll_pitch_scale >= without_yaw.roll_pitch_scale - 1e-9,
+        "{:?} vs {:?}",
+        out,
+        without_yaw
+    );
+    for (got, want, s) in [
+        (out.wrench.torque.x, roll, out.roll_pitch_scale),
+        (out.wrench.torque.y, pitch, out.roll_pitch_scale),
+        (out.wrench.torque.z, yaw, out.yaw_scale),
+    ] {
+        prop_assert!(
+            (got - want * s).abs() <= 1e-9 * want.abs().max(1.0),
+            "{} vs {} * {}",
+            got,
+            want,
+            s
+        );
+    }
+    prop_assert!((0.0..=1.0).contains(&out.roll_pitch_scale) && (0.0..=1.0).contains(&out.yaw_scale));
+    Ok(())
+}
+
+// The two cases proptest once shrank failures to (formerly replayed from
+// tests/control_allocation.proptest-regressions), checked on every run.
+
+#[test]
+fn feasible_wrench_of_one_slow_rotor_is_reproduced() {
+    check_feasible_wrench_is_reproduced([0.0, 0.0, 0.0, 0.0, 0.0, 9.835042003028471]).unwrap();
+}
+
+#[test]
+fn a_huge_roll_request_at_moderate_thrust_is_safe_and_prioritized() {
+    check_any_request_is_safe_and_prioritized(87.09317849708074, -673520.6031691995, 0.0, 0.0).unwrap();
+}
+
 proptest! {
-    /// Wrenches built from rotor speeds inside the limits are feasible by
-    /// construction and come back exactly.
+    // Fixed seed, no regression file, as in the other property tests: the
+    // same 256 cases of each property on every run (a failure prints its
+    // minimal input).
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        rng_seed: RngSeed::Fixed(0xa110_ca7e),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
     #[test]
     fn feasible_wrenches_are_reproduced(speeds in proptest::array::uniform6(0.0..444.0f64)) {
-        let a = airframe();
-        let alloc = allocator();
-        let request = allocation(&a).wrench(&speeds);
-        let out = alloc.allocate(&request);
-        // A^+ u may leave the box (about 40 % of such wrenches do); the
-        // null-space redistribution must still find speeds that produce u.
-        prop_assert!(out.roll_pitch_scale > 1.0 - 1e-9 && out.yaw_scale > 1.0 - 1e-9, "{:?}", out);
-        for ((got, want), s) in components(&out.wrench).iter().zip(components(&request)).zip(scale()) {
-            prop_assert!((got - want).abs() <= 1e-9 * s, "{} vs {}", got, want);
-        }
-        assert_speeds_valid(&out.rotor_speeds);
+        check_feasible_wrench_is_reproduced(speeds)?;
     }
 
-    /// Around hover, moderate torques are always feasible: exact to 1e-9 relative.
     #[test]
     fn moderate_wrenches_around_hover_are_exact(
         thrust in 40.0..100.0f64,
@@ -217,16 +323,9 @@ proptest! {
         pitch in -3.0..3.0f64,
         yaw in -3.0..3.0f64,
     ) {
-        let request = Wrench { thrust, torque: Vector3::new(roll, pitch, yaw) };
-        let out = allocator().allocate(&request);
-        prop_assert_eq!((out.roll_pitch_scale, out.yaw_scale), (1.0, 1.0));
-        for (got, want) in components(&out.wrench).iter().zip(components(&request)) {
-            prop_assert!((got - want).abs() <= 1e-9 * want.abs().max(1e-3), "{} vs {}", got, want);
-        }
+        check_moderate_wrench_around_hover_is_exact(thrust, roll, pitch, yaw)?;
     }
 
-    /// Any request, however wild: finite speeds in [0, w_max]; thrust kept
-    /// whenever it is feasible on its own; roll/pitch kept before yaw.
     #[test]
     fn any_request_is_safe_and_prioritized(
         thrust in prop_oneof![-1e6..1e6f64, -200.0..200.0f64, 0.0..160.0f64],
@@ -234,20 +333,6 @@ proptest! {
         pitch in prop_oneof![-1e6..1e6f64, -20.0..20.0f64],
         yaw in prop_oneof![-1e6..1e6f64, -20.0..20.0f64],
     ) {
-        let alloc = allocator();
-        let out = alloc.allocate(&Wrench { thrust, torque: Vector3::new(roll, pitch, yaw) });
-        assert_speeds_valid(&out.rotor_speeds);
-        let expected_thrust = thrust.clamp(0.0, alloc.thrust_max());
-        prop_assert!((out.wrench.thrust - expected_thrust).abs() <= 1e-9 * alloc.thrust_max());
-        // Yaw never takes room from roll/pitch: asking for yaw as well never
-        // leaves less roll/pitch than asking for none (it may leave more, where
-        // the requested yaw happens to make room).
-        let without_yaw = alloc.allocate(&Wrench { thrust, torque: Vector3::new(roll, pitch, 0.0) });
-        prop_assert!(out.roll_pitch_scale >= without_yaw.roll_pitch_scale - 1e-9,
-            "{:?} vs {:?}", out, without_yaw);
-        for (got, want, s) in [(out.wrench.torque.x, roll, out.roll_pitch_scale), (out.wrench.torque.y, pitch, out.roll_pitch_scale), (out.wrench.torque.z, yaw, out.yaw_scale)] {
-            prop_assert!((got - want * s).abs() <= 1e-9 * want.abs().max(1.0), "{} vs {} * {}", got, want, s);
-        }
-        prop_assert!((0.0..=1.0).contains(&out.roll_pitch_scale) && (0.0..=1.0).contains(&out.yaw_scale));
+        check_any_request_is_safe_and_prioritized(thrust, roll, pitch, yaw)?;
     }
 }
