@@ -236,6 +236,15 @@ fn build(params: &Parameters) -> Result<Built, ParamError> {
         }
     }
     check_imu(&params.imu)?;
+    let [roll, pitch, yaw] = params.attitude0;
+    let state = RigidBodyState {
+        attitude: EulerAngles { roll, pitch, yaw }.to_quaternion(),
+        velocity: Vector3::from(params.velocity0),
+        rates: Vector3::from(params.rates0),
+        ..RigidBodyState::at_rest(Vector3::from(params.position0))
+    };
+    let (mut plant, warnings) = Hexacopter::new(params.airframe, state)?;
+    plant.set_max_step(params.max_step)?;
     let lag = params.airframe.motor_time_constant;
     for (name, tau) in [
         ("motor_time_constant_up", lag.up),
@@ -251,15 +260,6 @@ fn build(params: &Parameters) -> Result<Built, ParamError> {
             });
         }
     }
-    let [roll, pitch, yaw] = params.attitude0;
-    let state = RigidBodyState {
-        attitude: EulerAngles { roll, pitch, yaw }.to_quaternion(),
-        velocity: Vector3::from(params.velocity0),
-        rates: Vector3::from(params.rates0),
-        ..RigidBodyState::at_rest(Vector3::from(params.position0))
-    };
-    let (mut plant, warnings) = Hexacopter::new(params.airframe, state)?;
-    plant.set_max_step(params.max_step)?;
     plant.ground.enabled = params.ground_contact;
     let w0 = params.motor_speed0.min(params.airframe.motor_speed_max);
     plant.set_rotor_states(&[w0; ROTOR_COUNT]);
