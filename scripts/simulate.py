@@ -120,9 +120,10 @@ def main():
     parser.add_argument("scenario", help="section_4_1, section_4_2, or a path to a scenario .toml")
     parser.add_argument("--fmu", required=True)
     parser.add_argument("--out", default="results")
+    parser.add_argument("--airframe", help="an airframe preset of airframes/ (paper, typhoon_h480) or a .toml path")
     args = parser.parse_args()
-    scenario = load(args.scenario)
-    out = pathlib.Path(args.out) / scenario.name
+    scenario = load(args.scenario, airframe=args.airframe)
+    out = pathlib.Path(args.out) / (scenario.name + (f"_{pathlib.Path(args.airframe).stem}" if args.airframe else ""))
     out.mkdir(parents=True, exist_ok=True)
     result, seconds = run(args.fmu, scenario)
     write_csv(result, out / "trajectory.csv")

@@ -352,11 +352,15 @@ fn every_defect_is_named() {
     assert!(deserialize_error(&blob[..10]).contains("truncated"));
     assert!(deserialize_error(&blob[..blob.len() - 1]).contains("truncated"));
 
-    let mut version = blob.clone();
-    version[8..12].copy_from_slice(&2u32.to_le_bytes());
-    reseal(&mut version);
-    let message = deserialize_error(&version);
-    assert!(message.contains("format version 2"), "{message}");
+    // Version 1 (before the vehicle's rotor states, surroundings and IMU) and
+    // a version from the future are both refused by number.
+    for other in [1u32, 3] {
+        let mut version = blob.clone();
+        version[8..12].copy_from_slice(&other.to_le_bytes());
+        reseal(&mut version);
+        let message = deserialize_error(&version);
+        assert!(message.contains(&format!("format version {other}")), "{message}");
+    }
 
     let mut other = blob.clone();
     other[HEADER_LEN..HEADER_LEN + guid_len].copy_from_slice(b"{00000000-0000-0000-0000-000000000000}");

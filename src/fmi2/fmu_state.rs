@@ -9,12 +9,16 @@
 //! which belong to the instance and never change. A snapshot taken from one
 //! instance may be set into another instance of the same FMU.
 //!
-//! # Byte format, version 1
+//! # Byte format, version 2
+//!
+//! Version 2 (the vehicle's rotor states, surroundings, IMU and sample
+//! clocks) replaced version 1, whose payload it cannot decode: a version-1
+//! state is refused with its version named.
 //!
 //! | offset | bytes | content |
 //! |---|---|---|
 //! | 0 | 8 | magic `b"HEXAFMU\0"` |
-//! | 8 | 4 | format version, u32 little-endian (1) |
+//! | 8 | 4 | format version, u32 little-endian (2) |
 //! | 12 | 8 | payload length P, u64 little-endian |
 //! | 20 | 4 | GUID length G, u32 little-endian |
 //! | 24 | G | the GUID of the FMU that saved it, UTF-8 |
@@ -37,7 +41,7 @@ use crate::variables::{guid, Access, FmuModel};
 /// First bytes of every serialized FMU state.
 pub const MAGIC: [u8; 8] = *b"HEXAFMU\0";
 /// Version of the byte format written, and the only one read.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 /// Bytes before the GUID: magic, version, payload length, GUID length.
 pub const HEADER_LEN: usize = 24;
 /// Bytes of the trailing checksum.

@@ -814,6 +814,8 @@ fn controller_parameters() -> Vec<V> {
         gain!("Kd_vx", 321, "rad.s2/m", "x velocity PD derivative gain, eq. (35) (Table 6)", vx.kd),
         gain!("Kp_vy", 322, "rad.s/m", "y velocity PD, eq. (35): tilt per m/s of error (Table 6)", vy.kp),
         gain!("Kd_vy", 323, "rad.s2/m", "y velocity PD derivative gain, eq. (35) (Table 6)", vy.kd),
+        gain!("Ki_vx", 324, "rad/m", "x velocity loop integral gain (not in the paper; 0: the paper's PD)", vx.ki),
+        gain!("Ki_vy", 325, "rad/m", "y velocity loop integral gain (not in the paper; 0: the paper's PD)", vy.ki),
     ]
 }
 

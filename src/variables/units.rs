@@ -117,6 +117,11 @@ pub const UNITS: &[UnitDef] = &[
         display: &[],
     },
     UnitDef {
+        name: "rad/m",
+        base: Some([0, -1, 0, 0, 0, 0, 0, 1]),
+        display: &[],
+    },
+    UnitDef {
         name: "rad.s/m",
         base: Some([0, -1, 1, 0, 0, 0, 0, 1]),
         display: &[],

@@ -658,3 +658,52 @@ def test_a_jump_over_many_samples_runs_one(make, vrs):
     info = fmi2EventInfo()
     assert m("fmi2NewDiscreteStates", byref(info)) == OK
     assert info.nextEventTimeDefined and 1e7 < info.nextEventTime <= 1e7 + 2e-3
+
+
+# ---------------------------------------------------------------- the vehicle's inputs and parameters
+
+@pytest.mark.parametrize("name,value,why", [
+    ("rotor_health[1]", 1.5, "outside [0, 1]"),
+    ("rotor_health[6]", -0.1, "outside [0, 1]"),
+    ("wind_x", math.nan, "not a finite number"),
+    ("wind_z", math.inf, "not a finite number"),
+    ("force_ext_z", -math.inf, "not a finite number"),
+    ("torque_ext_y", math.nan, "not a finite number"),
+])
+def test_bad_vehicle_inputs_are_refused_and_not_stored(cs, vrs, name, value, why):
+    before = (c_double * 1)()
+    assert cs("fmi2GetReal", vrs_array([vrs[name]]), 1, before) == OK
+    assert cs("fmi2SetReal", vrs_array([vrs[name]]), 1, reals([value])) == ERROR
+    assert cs.only_message().startswith(f"fmi2SetReal: cannot set {name} to "), cs.messages
+    assert why in cs.only_message()
+    after = (c_double * 1)()
+    assert cs("fmi2GetReal", vrs_array([vrs[name]]), 1, after) == OK
+    assert after[0] == before[0]
+
+
+@pytest.mark.parametrize("name", ["motor_time_constant_up", "motor_time_constant_down", "Cd_x", "Cd_z",
+                                  "rotor_drag_coefficient", "imu_period", "gyro_noise_density",
+                                  "accel_bias_random_walk", "motor_speed0"])
+def test_negative_vehicle_parameters_are_refused(make, vrs, name):
+    s = make()
+    assert s("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == OK
+    assert s("fmi2EnterInitializationMode") == OK
+    assert s("fmi2SetReal", vrs_array([vrs[name]]), 1, reals([-0.01])) == ERROR
+    assert s.only_message().startswith(f"fmi2SetReal: cannot set {name} to -0.01: outside [0, "), s.messages
+    assert s("fmi2ExitInitializationMode") == OK
+
+
+@pytest.mark.parametrize("values,words", [
+    ({"motor_time_constant_up": 0.02}, ["motor_time_constant_down = 0", "both be 0", "both > 0"]),
+    ({"motor_time_constant_down": 0.02}, ["motor_time_constant_up = 0", "both be 0"]),
+    ({"motor_time_constant_up": 2e-4, "motor_time_constant_down": 0.02},
+     ["motor_time_constant_up = 0.0002", "shorter than integrator_max_step"]),
+])
+def test_inconsistent_motor_lag_is_refused_at_initialization(make, vrs, values, words):
+    s = make()
+    assert s("fmi2SetupExperiment", 0, 0.0, 0.0, 0, 0.0) == OK
+    assert s("fmi2EnterInitializationMode") == OK
+    for name, value in values.items():
+        assert s("fmi2SetReal", vrs_array([vrs[name]]), 1, reals([value])) == OK
+    assert s("fmi2ExitInitializationMode") == ERROR
+    assert s.logged("fmi2ExitInitializationMode", *words), s.messages

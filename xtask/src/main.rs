@@ -19,10 +19,10 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("fmu") => fmu::build().map(|path| println!("wrote {}", path.display())),
-        Some("simulate") => simulate(args.get(1).map(String::as_str)),
+        Some("simulate") => simulate(&args[1..]),
         Some("test") => test(),
         Some("bench") => bench(),
-        _ => Err("usage: cargo xtask fmu | simulate [scenario] | test | bench".to_string()),
+        _ => Err("usage: cargo xtask fmu | simulate [scenario] [--airframe NAME] | test | bench".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -58,13 +58,19 @@ fn cargo() -> Command {
     Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
 }
 
-fn simulate(scenario: Option<&str>) -> Result<(), String> {
+/// `simulate [scenario] [--airframe NAME]`: the scenario (default
+/// section_4_2) through fmpy; further options go to scripts/simulate.py.
+fn simulate(args: &[String]) -> Result<(), String> {
     let fmu = fmu::build()?;
     let python = python::venv()?;
-    let scenario = scenario.unwrap_or("section_4_2");
+    let (scenario, options) = match args.first() {
+        Some(first) if !first.starts_with("--") => (first.as_str(), &args[1..]),
+        _ => ("section_4_2", args),
+    };
     run(Command::new(python)
         .arg("scripts/simulate.py")
         .arg(scenario)
+        .args(options)
         .arg("--fmu")
         .arg(&fmu)
         .arg("--out")
