@@ -5,9 +5,10 @@
 //! does not declare. The tests below fail when `docs/interface.md` is behind
 //! the code.
 
-use hexacopter::simulator::Simulator;
-use hexacopter::variables::Interfaces;
-use hexacopter::variables::{model_description, CAPABILITIES};
+use hexacopter_core::fmus::hexacopter::CAPABILITIES;
+use hexacopter_core::simulator::Simulator;
+use hexacopter_core::variables::model_description;
+use hexacopter_core::variables::Interfaces;
 use model_description::{
     format_f64, Causality, FmiModelDescription, ScalarVariable, Variability, VariableType,
 };
@@ -272,7 +273,7 @@ fn variable_table(md: &FmiModelDescription, id: &'static str, causality: Option<
 /// The generated blocks of `docs/interface.md`, by the name in their markers.
 #[cfg(test)]
 pub fn interface_md_blocks() -> Vec<(&'static str, String)> {
-    let md = model_description();
+    let md = model_description::<Simulator>();
     vec![
         (
             "inputs",
@@ -402,7 +403,7 @@ logged naming the function, the variable and the reason. A caught panic is fmi2F
 
 /// The HTML page.
 pub fn index_html() -> String {
-    let md = model_description();
+    let md = model_description::<Simulator>();
     let states = state_table(&md).html();
     let model_exchange = format!(
         "<h2>Model Exchange</h2>\n<p>{count} continuous states, in this order, with their derivatives and the \
@@ -435,7 +436,7 @@ pub fn index_html() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hexacopter::variables::{Access, FmuModel};
+    use hexacopter_core::variables::{Access, FmuModel};
     use model_description::FlagValue;
 
     const UPDATE: &str = "HEXACOPTER_UPDATE_DOCS";
@@ -547,7 +548,7 @@ mod tests {
 
     #[test]
     fn html_shows_every_capability_flag_of_the_xml_with_its_value() {
-        let xml = hexacopter::variables::model_description_xml();
+        let xml = hexacopter_core::variables::model_description_xml::<Simulator>();
         let html = index_html();
         let rows = html_rows(&html, "capabilities");
         for (element, column) in [("ModelExchange", 1), ("CoSimulation", 2)] {
@@ -603,7 +604,7 @@ mod tests {
         .chain(rotors)
         .collect();
         assert_eq!(states, expected);
-        let md = model_description();
+        let md = model_description::<Simulator>();
         let indicators = md.number_of_event_indicators.expect("declared");
         assert!(html.contains(&format!("numberOfEventIndicators = {indicators}")));
     }

@@ -5,7 +5,9 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use hexacopter::variables::{model_description_xml, MODEL_IDENTIFIER};
+use hexacopter_core::fmus::hexacopter::MODEL_IDENTIFIER;
+use hexacopter_core::simulator::Simulator;
+use hexacopter_core::variables::model_description_xml;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
@@ -31,7 +33,7 @@ pub fn build() -> Result<PathBuf, String> {
     header::generate()?;
     let library = target.join("release/libhexacopter.so");
     let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
-    let xml = model_description_xml();
+    let xml = model_description_xml::<Simulator>();
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
     // Kept beside the archive for reading and for tests.

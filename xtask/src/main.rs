@@ -108,6 +108,8 @@ fn bench() -> Result<(), String> {
         .arg(format!("-I{}", official.display())))?;
     run(Command::new("target/fmu_step")
         .arg("target/release/libhexacopter.so")
-        .arg(hexacopter::variables::guid::<hexacopter::simulator::Simulator>()))?;
+        .arg(hexacopter_core::variables::guid::<
+            hexacopter_core::simulator::Simulator,
+        >()))?;
     run(Command::new(python::venv()?).args(["benches/scenario_wall_time.py", "target/fmu/Hexacopter.fmu"]))
 }

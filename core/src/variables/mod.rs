@@ -5,13 +5,11 @@
 mod description;
 mod guid;
 mod log_categories;
-mod table;
 mod units;
 
-pub use description::{model_description, model_description_xml, Capability, Interfaces, CAPABILITIES};
+pub use description::{flag, model_description, model_description_xml, Capability, Interfaces};
 pub use guid::guid;
 pub use log_categories::Category;
-pub use table::MODEL_IDENTIFIER;
 pub use units::{UnitDef, UNITS};
 
 use std::borrow::Cow;
@@ -118,6 +116,10 @@ pub struct Variable<M> {
     pub set_slope: Option<fn(&mut M, f64)>,
     /// Its place in the linearization, if it has one.
     pub slot: Option<Slot>,
+    /// For an output: the inputs it depends on directly, at the same instant
+    /// (direct feedthrough). Its dependencies in the model description are
+    /// these and the continuous states.
+    pub feedthrough: Vec<&'static str>,
     /// How to read and write it.
     pub access: Access<M>,
 }
@@ -148,9 +150,40 @@ pub struct Notice {
     pub message: String,
 }
 
+/// The default experiment of a model description (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperiment {
+    /// Start time (s).
+    pub start: f64,
+    /// Stop time (s).
+    pub stop: f64,
+    /// Communication step (s).
+    pub step: f64,
+}
+
+/// What an FMU says of itself besides its variables.
+#[derive(Debug, Clone, Copy)]
+pub struct FmuInfo {
+    /// `modelName`.
+    pub model_name: &'static str,
+    /// `modelIdentifier`: the name of its shared library.
+    pub model_identifier: &'static str,
+    /// `description`.
+    pub description: &'static str,
+    /// The interfaces it offers.
+    pub interfaces: Interfaces,
+    /// Its capability flags, with what each means for it.
+    pub capabilities: &'static [Capability],
+    /// The default experiment.
+    pub default_experiment: DefaultExperiment,
+}
+
 /// What the FMI boundary needs from a model: its variable table and its life cycle.
 /// Nothing here is FMI-typed; the boundary is generic over it.
 pub trait FmuModel: Clone + Default + 'static {
+    /// Its name, library, interfaces and capabilities.
+    const INFO: FmuInfo;
+
     /// The table of variables, in the order they appear in the model description.
     fn variables() -> Vec<Variable<Self>>;
 
@@ -234,6 +267,7 @@ impl<M> Variable<M> {
             derivative_of: None,
             set_slope: None,
             slot: None,
+            feedthrough: Vec::new(),
             access,
         }
     }
@@ -398,6 +432,14 @@ impl<M> Variable<M> {
     pub fn with_slope(self, set_slope: fn(&mut M, f64)) -> Self {
         Self {
             set_slope: Some(set_slope),
+            ..self
+        }
+    }
+
+    /// For an output: depends directly on these inputs (names).
+    pub fn feeds_through(self, inputs: impl IntoIterator<Item = &'static str>) -> Self {
+        Self {
+            feedthrough: inputs.into_iter().collect(),
             ..self
         }
     }

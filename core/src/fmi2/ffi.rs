@@ -7,16 +7,13 @@ use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::fmu_state::FmuState;
+use super::fmu_state::SerializableModel;
 use super::instance::{CallResult, Failure, Instance};
 use super::logger::{Category, Logger};
 use super::states::{Call, Interface, State};
 use super::types::fmi2Status::*;
 use super::types::*;
-use crate::simulator::Simulator;
 use crate::variables::{guid, Access, BaseType, FmuModel};
-
-type Model = Simulator;
-type Inst = Instance<Model>;
 
 fn error(message: impl Into<String>) -> Failure {
     Failure {
@@ -30,12 +27,12 @@ fn error(message: impl Into<String>) -> Failure {
 ///
 /// # Safety
 /// As [`guard`].
-unsafe fn with_instance(
+unsafe fn with_instance<M: FmuModel>(
     c: fmi2Component,
     call: Call,
-    body: impl FnOnce(&mut Inst) -> CallResult,
+    body: impl FnOnce(&mut Instance<M>) -> CallResult,
 ) -> fmi2Status {
-    guard::<Model>(c, call, body)
+    guard::<M>(c, call, body)
 }
 
 /// [`with_instance`] for any model (the tests use one that panics).
@@ -138,14 +135,12 @@ unsafe fn out<'a, T>(ptr: *mut T, what: &str) -> Result<&'a mut T, Failure> {
 // ---------------------------------------------------------------- common
 
 /// fmi2GetTypesPlatform.
-#[no_mangle]
-pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+pub fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
 
 /// fmi2GetVersion.
-#[no_mangle]
-pub extern "C" fn fmi2GetVersion() -> *const c_char {
+pub fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
 
@@ -154,8 +149,7 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 ///
 /// # Safety
 /// Pointer arguments must be NULL or valid as the standard describes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Instantiate(
+pub unsafe fn fmi2Instantiate<M: SerializableModel>(
     instanceName: fmi2String,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
@@ -185,22 +179,33 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if name.is_empty() {
             return fail("instanceName is NULL or empty".into());
         }
+        let offered = M::INFO.interfaces;
         let interface = match fmuType {
-            FMI2_CO_SIMULATION => Interface::CoSimulation,
-            FMI2_MODEL_EXCHANGE => Interface::ModelExchange,
+            FMI2_CO_SIMULATION if offered.co_simulation() => Interface::CoSimulation,
+            FMI2_MODEL_EXCHANGE if offered.model_exchange() => Interface::ModelExchange,
+            FMI2_CO_SIMULATION | FMI2_MODEL_EXCHANGE => {
+                return fail(format!(
+                    "fmuType = {fmuType}: this FMU offers {}",
+                    if offered.co_simulation() {
+                        "Co-Simulation only"
+                    } else {
+                        "Model Exchange only"
+                    }
+                ))
+            }
             other => {
                 return fail(format!(
                     "fmuType = {other} is neither fmi2ModelExchange nor fmi2CoSimulation"
                 ))
             }
         };
-        let expected = guid::<Model>();
+        let expected = guid::<M>();
         match string(fmuGUID, "fmuGUID") {
             Ok(given) if given == expected => {}
             Ok(given) => return fail(format!("fmuGUID {given} does not match this binary's {expected}")),
             Err(e) => return fail(e.message),
         }
-        let instance = Box::new(Inst::new(interface, logger));
+        let instance = Box::new(Instance::<M>::new(interface, logger));
         instance.logger.log_in(
             Category::Events,
             fmi2OK,
@@ -219,10 +224,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
 ///
 /// # Safety
 /// `c` must be NULL or an instance from fmi2Instantiate, not yet freed.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+pub unsafe fn fmi2FreeInstance<M: SerializableModel>(c: fmi2Component) {
     if !c.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Inst))));
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Instance<M>))));
     }
 }
 
@@ -231,14 +235,13 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 ///
 /// # Safety
 /// `categories` must be NULL or point to `nCategories` strings.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(
+pub unsafe fn fmi2SetDebugLogging<M: SerializableModel>(
     c: fmi2Component,
     loggingOn: fmi2Boolean,
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    with_instance(c, Call::SetDebugLogging, |inst| {
+    with_instance::<M>(c, Call::SetDebugLogging, |inst| {
         let on = loggingOn != FMI2_FALSE;
         if nCategories == 0 {
             inst.logger.set_debug_logging(on);
@@ -268,8 +271,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ///
 /// # Safety
 /// `c` must be NULL or a live component of this library (see the standard).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(
+pub unsafe fn fmi2SetupExperiment<M: SerializableModel>(
     c: fmi2Component,
     toleranceDefined: fmi2Boolean,
     tolerance: fmi2Real,
@@ -277,7 +279,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stopTimeDefined: fmi2Boolean,
     stopTime: fmi2Real,
 ) -> fmi2Status {
-    with_instance(c, Call::SetupExperiment, |inst| {
+    with_instance::<M>(c, Call::SetupExperiment, |inst| {
         let tolerance = (toleranceDefined != FMI2_FALSE).then_some(tolerance);
         let stop = (stopTimeDefined != FMI2_FALSE).then_some(stopTime);
         inst.setup_experiment(tolerance, startTime, stop)
@@ -288,9 +290,8 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 ///
 /// # Safety
 /// `c` must be NULL or a live component of this library (see the standard).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    with_instance(c, Call::EnterInitializationMode, |inst| {
+pub unsafe fn fmi2EnterInitializationMode<M: SerializableModel>(c: fmi2Component) -> fmi2Status {
+    with_instance::<M>(c, Call::EnterInitializationMode, |inst| {
         inst.enter_initialization_mode()
     })
 }
@@ -299,9 +300,8 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 ///
 /// # Safety
 /// `c` must be NULL or a live component of this library (see the standard).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    with_instance(c, Call::ExitInitializationMode, |inst| {
+pub unsafe fn fmi2ExitInitializationMode<M: SerializableModel>(c: fmi2Component) -> fmi2Status {
+    with_instance::<M>(c, Call::ExitInitializationMode, |inst| {
         inst.exit_initialization_mode()
     })
 }
@@ -310,32 +310,30 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 ///
 /// # Safety
 /// `c` must be NULL or a live component of this library (see the standard).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    with_instance(c, Call::Terminate, |inst| inst.terminate())
+pub unsafe fn fmi2Terminate<M: SerializableModel>(c: fmi2Component) -> fmi2Status {
+    with_instance::<M>(c, Call::Terminate, |inst| inst.terminate())
 }
 
 /// fmi2Reset.
 ///
 /// # Safety
 /// `c` must be NULL or a live component of this library (see the standard).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    with_instance(c, Call::Reset, |inst| inst.reset())
+pub unsafe fn fmi2Reset<M: SerializableModel>(c: fmi2Component) -> fmi2Status {
+    with_instance::<M>(c, Call::Reset, |inst| inst.reset())
 }
 
 // ---------------------------------------------------------------- values
 
 /// # Safety
 /// As [`guard`]; the arrays must be NULL or hold `nvr` elements.
-unsafe fn get_values<T>(
+unsafe fn get_values<M: FmuModel, T>(
     c: fmi2Component,
     call: Call,
     base: BaseType,
     (vr, nvr, value): (*const fmi2ValueReference, usize, *mut T),
-    read: impl Fn(&Access<Model>, &Model) -> Option<T>,
+    read: impl Fn(&Access<M>, &M) -> Option<T>,
 ) -> fmi2Status {
-    with_instance(c, call, |inst| {
+    with_instance::<M>(c, call, |inst| {
         // SAFETY: the caller passes arrays of nvr elements (or NULL, refused).
         let (vrs, values) = unsafe { (slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?) };
         inst.get(base, vrs, values, read)
@@ -344,15 +342,15 @@ unsafe fn get_values<T>(
 
 /// # Safety
 /// As [`guard`]; the arrays must be NULL or hold `nvr` elements.
-unsafe fn set_values<C: Copy, T: Copy + Into<f64> + std::fmt::Display>(
+unsafe fn set_values<M: FmuModel, C: Copy, T: Copy + Into<f64> + std::fmt::Display>(
     c: fmi2Component,
     call: Call,
     base: BaseType,
     (vr, nvr, value): (*const fmi2ValueReference, usize, *const C),
     convert: impl Fn(C) -> T,
-    write: impl Fn(&Access<Model>, &mut Model, T),
+    write: impl Fn(&Access<M>, &mut M, T),
 ) -> fmi2Status {
-    with_instance(c, call, |inst| {
+    with_instance::<M>(c, call, |inst| {
         // SAFETY: the importer passes arrays of nvr elements (or NULL, refused).
         let (vrs, values) = unsafe { (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?) };
         inst.set(base, vrs, values, convert, write)
@@ -363,14 +361,13 @@ unsafe fn set_values<C: Copy, T: Copy + Into<f64> + std::fmt::Display>(
 ///
 /// # Safety
 /// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(
+pub unsafe fn fmi2GetReal<M: SerializableModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    get_values(
+    get_values::<M, _>(
         c,
         Call::GetReal,
         BaseType::Real,
@@ -386,14 +383,13 @@ pub unsafe extern "C" fn fmi2GetReal(
 ///
 /// # Safety
 /// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(
+pub unsafe fn fmi2GetInteger<M: SerializableModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    get_values(
+    get_values::<M, _>(
         c,
         Call::GetInteger,
         BaseType::Integer,
@@ -409,14 +405,13 @@ pub unsafe extern "C" fn fmi2GetInteger(
 ///
 /// # Safety
 /// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(
+pub unsafe fn fmi2GetBoolean<M: SerializableModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    get_values(
+    get_values::<M, _>(
         c,
         Call::GetBoolean,
         BaseType::Boolean,
@@ -432,14 +427,13 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 ///
 /// # Safety
 /// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(
+pub unsafe fn fmi2SetReal<M: SerializableModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    set_values(
+    set_values::<M, _, _>(
         c,
         Call::SetReal,
         BaseType::Real,
@@ -457,14 +451,13 @@ pub unsafe extern "C" fn fmi2SetReal(
 ///
 /// # Safety
 /// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(
+pub unsafe fn fmi2SetInteger<M: SerializableModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    set_values(
+    set_values::<M, _, _>(
         c,
         Call::SetInteger,
         BaseType::Integer,
@@ -482,14 +475,13 @@ pub unsafe extern "C" fn fmi2SetInteger(
 ///
 /// # Safety
 /// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(
+pub unsafe fn fmi2SetBoolean<M: SerializableModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    set_values(
+    set_values::<M, _, _>(
         c,
         Call::SetBoolean,
         BaseType::Boolean,
@@ -507,14 +499,13 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 ///
 /// # Safety
 /// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(
+pub unsafe fn fmi2GetString<M: SerializableModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    with_instance(c, Call::GetString, |_| {
+    with_instance::<M>(c, Call::GetString, |_| {
         let vrs = slice(vr, nvr, "vr")?;
         slice_mut(value, nvr, "value")?;
         match vrs.first() {
@@ -528,14 +519,13 @@ pub unsafe extern "C" fn fmi2GetString(
 ///
 /// # Safety
 /// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(
+pub unsafe fn fmi2SetString<M: SerializableModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    with_instance(c, Call::SetString, |_| {
+    with_instance::<M>(c, Call::SetString, |_| {
         let vrs = slice(vr, nvr, "vr")?;
         slice(value, nvr, "value")?;
         match vrs.first() {
@@ -547,16 +537,13 @@ pub unsafe extern "C" fn fmi2SetString(
 
 // ---------------------------------------------------------------- FMU state
 
-/// What an fmi2FMUstate points to.
-type Saved = FmuState<Model>;
-
 /// The snapshot behind an fmi2FMUstate; NULL is an error.
 ///
 /// # Safety
 /// A non-null `state` must come from fmi2GetFMUstate or fmi2DeSerializeFMUstate
 /// of this library and not have been freed (the standard's contract).
-unsafe fn saved<'a>(state: fmi2FMUstate) -> Result<&'a Saved, Failure> {
-    (state as *const Saved)
+unsafe fn saved<'a, M: SerializableModel>(state: fmi2FMUstate) -> Result<&'a FmuState<M>, Failure> {
+    (state as *const FmuState<M>)
         .as_ref()
         .ok_or_else(|| error("FMUstate is NULL"))
 }
@@ -565,8 +552,8 @@ unsafe fn saved<'a>(state: fmi2FMUstate) -> Result<&'a Saved, Failure> {
 ///
 /// # Safety
 /// As for [`saved`].
-unsafe fn existing<'a>(state: fmi2FMUstate) -> Option<&'a mut Saved> {
-    (state as *mut Saved).as_mut()
+unsafe fn existing<'a, M: SerializableModel>(state: fmi2FMUstate) -> Option<&'a mut FmuState<M>> {
+    (state as *mut FmuState<M>).as_mut()
 }
 
 /// fmi2GetFMUstate: saves everything that changes during a run. If
@@ -576,9 +563,11 @@ unsafe fn existing<'a>(state: fmi2FMUstate) -> Option<&'a mut Saved> {
 /// # Safety
 /// `FMUstate` must be NULL or valid for reads and writes, and `*FMUstate`
 /// NULL or a snapshot of this library not yet freed.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    with_instance(c, Call::GetFMUstate, |inst| {
+pub unsafe fn fmi2GetFMUstate<M: SerializableModel>(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    with_instance::<M>(c, Call::GetFMUstate, |inst| {
         let slot = out(FMUstate, "FMUstate")?;
         match existing(*slot) {
             Some(target) => inst.get_fmu_state_into(target),
@@ -593,9 +582,8 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
 ///
 /// # Safety
 /// `FMUstate` must be NULL or a snapshot of this library not yet freed.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    with_instance(c, Call::SetFMUstate, |inst| inst.set_fmu_state(saved(FMUstate)?))
+pub unsafe fn fmi2SetFMUstate<M: SerializableModel>(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    with_instance::<M>(c, Call::SetFMUstate, |inst| inst.set_fmu_state(saved(FMUstate)?))
 }
 
 /// fmi2FreeFMUstate: releases a snapshot and writes NULL back; a NULL
@@ -604,14 +592,16 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
 /// # Safety
 /// `FMUstate` must be NULL or valid for reads and writes, and `*FMUstate`
 /// NULL or a snapshot of this library not yet freed.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    with_instance(c, Call::FreeFMUstate, |inst| {
+pub unsafe fn fmi2FreeFMUstate<M: SerializableModel>(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    with_instance::<M>(c, Call::FreeFMUstate, |inst| {
         let slot = out(FMUstate, "FMUstate")?;
         if slot.is_null() {
             return Ok(fmi2OK);
         }
-        let snapshot = Box::from_raw(*slot as *mut Saved);
+        let snapshot = Box::from_raw(*slot as *mut FmuState<M>);
         *slot = std::ptr::null_mut();
         inst.free_fmu_state(snapshot)
     })
@@ -622,13 +612,12 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2F
 /// # Safety
 /// `FMUstate` must be NULL or a snapshot of this library not yet freed;
 /// `size` NULL or valid for writes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+pub unsafe fn fmi2SerializedFMUstateSize<M: SerializableModel>(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    with_instance(c, Call::SerializedFMUstateSize, |inst| {
+    with_instance::<M>(c, Call::SerializedFMUstateSize, |inst| {
         let snapshot = saved(FMUstate)?;
         let size = out(size, "size")?;
         *size = inst.serialized_fmu_state_size(snapshot)?;
@@ -642,14 +631,13 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 /// # Safety
 /// `FMUstate` must be NULL or a snapshot of this library not yet freed;
 /// `serializedState` NULL or valid for `size` bytes of writes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(
+pub unsafe fn fmi2SerializeFMUstate<M: SerializableModel>(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    with_instance(c, Call::SerializeFMUstate, |inst| {
+    with_instance::<M>(c, Call::SerializeFMUstate, |inst| {
         let snapshot = saved(FMUstate)?;
         let bytes = slice_mut(serializedState as *mut u8, size, "serializedState")?;
         inst.serialize_fmu_state(snapshot, bytes)
@@ -665,14 +653,13 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 /// `serializedState` must be NULL or valid for `size` bytes of reads;
 /// `FMUstate` NULL or valid for reads and writes, and `*FMUstate` NULL or a
 /// snapshot of this library not yet freed.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+pub unsafe fn fmi2DeSerializeFMUstate<M: SerializableModel>(
     c: fmi2Component,
     serializedState: *const fmi2Byte,
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    with_instance(c, Call::DeSerializeFMUstate, |inst| {
+    with_instance::<M>(c, Call::DeSerializeFMUstate, |inst| {
         let bytes = slice(serializedState as *const u8, size, "serializedState")?;
         let slot = out(FMUstate, "FMUstate")?;
         let decoded = inst.deserialize_fmu_state(bytes)?;
@@ -690,8 +677,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 ///
 /// # Safety
 /// Each array must be NULL or hold the number of elements its count says.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+pub unsafe fn fmi2GetDirectionalDerivative<M: SerializableModel>(
     c: fmi2Component,
     vUnknown_ref: *const fmi2ValueReference,
     nUnknown: usize,
@@ -700,7 +686,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dvKnown: *const fmi2Real,
     dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    with_instance(c, Call::GetDirectionalDerivative, |inst| {
+    with_instance::<M>(c, Call::GetDirectionalDerivative, |inst| {
         let unknown = slice(vUnknown_ref, nUnknown, "vUnknown_ref")?;
         let known = slice(vKnown_ref, nKnown, "vKnown_ref")?;
         let seeds = slice(dvKnown, nKnown, "dvKnown")?;
@@ -717,15 +703,14 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 ///
 /// # Safety
 /// `vr`, `order` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+pub unsafe fn fmi2SetRealInputDerivatives<M: SerializableModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     order: *const fmi2Integer,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    with_instance(c, Call::SetRealInputDerivatives, |inst| {
+    with_instance::<M>(c, Call::SetRealInputDerivatives, |inst| {
         let (vrs, orders) = (slice(vr, nvr, "vr")?, slice(order, nvr, "order")?);
         inst.set_input_derivatives(vrs, orders, slice(value, nvr, "value")?)
     })
@@ -735,15 +720,14 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 ///
 /// # Safety
 /// `vr`, `order` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+pub unsafe fn fmi2GetRealOutputDerivatives<M: SerializableModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     order: *const fmi2Integer,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    with_instance(c, Call::GetRealOutputDerivatives, |inst| {
+    with_instance::<M>(c, Call::GetRealOutputDerivatives, |inst| {
         let (vrs, orders) = (slice(vr, nvr, "vr")?, slice(order, nvr, "order")?);
         inst.get_output_derivatives(vrs, orders, slice_mut(value, nvr, "value")?)
     })
@@ -755,14 +739,13 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 ///
 /// # Safety
 /// `c` must be NULL or a live component of this library (see the standard).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(
+pub unsafe fn fmi2DoStep<M: SerializableModel>(
     c: fmi2Component,
     currentCommunicationPoint: fmi2Real,
     communicationStepSize: fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    with_instance(c, Call::DoStep, |inst| {
+    with_instance::<M>(c, Call::DoStep, |inst| {
         inst.do_step(currentCommunicationPoint, communicationStepSize)
     })
 }
@@ -771,9 +754,8 @@ pub unsafe extern "C" fn fmi2DoStep(
 ///
 /// # Safety
 /// `c` must be NULL or a live component of this library (see the standard).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    with_instance(c, Call::CancelStep, |_| Ok(fmi2OK))
+pub unsafe fn fmi2CancelStep<M: SerializableModel>(c: fmi2Component) -> fmi2Status {
+    with_instance::<M>(c, Call::CancelStep, |_| Ok(fmi2OK))
 }
 
 fn status_kind_not_provided(kind: fmi2StatusKind, what: &str) -> CallResult {
@@ -787,13 +769,12 @@ fn status_kind_not_provided(kind: fmi2StatusKind, what: &str) -> CallResult {
 ///
 /// # Safety
 /// `value` must be NULL or valid for writes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(
+pub unsafe fn fmi2GetStatus<M: SerializableModel>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    with_instance(c, Call::GetStatus, |_| {
+    with_instance::<M>(c, Call::GetStatus, |_| {
         out(value, "value")?;
         status_kind_not_provided(s, "fmi2Status")
     })
@@ -803,13 +784,12 @@ pub unsafe extern "C" fn fmi2GetStatus(
 ///
 /// # Safety
 /// `value` must be NULL or valid for writes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(
+pub unsafe fn fmi2GetRealStatus<M: SerializableModel>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    with_instance(c, Call::GetRealStatus, |inst| {
+    with_instance::<M>(c, Call::GetRealStatus, |inst| {
         let value = out(value, "value")?;
         if s != FMI2_LAST_SUCCESSFUL_TIME {
             return status_kind_not_provided(s, "Real");
@@ -823,13 +803,12 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
 ///
 /// # Safety
 /// `value` must be NULL or valid for writes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
+pub unsafe fn fmi2GetIntegerStatus<M: SerializableModel>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    with_instance(c, Call::GetIntegerStatus, |_| {
+    with_instance::<M>(c, Call::GetIntegerStatus, |_| {
         out(value, "value")?;
         status_kind_not_provided(s, "Integer")
     })
@@ -839,13 +818,12 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
 ///
 /// # Safety
 /// `value` must be NULL or valid for writes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
+pub unsafe fn fmi2GetBooleanStatus<M: SerializableModel>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    with_instance(c, Call::GetBooleanStatus, |_| {
+    with_instance::<M>(c, Call::GetBooleanStatus, |_| {
         let value = out(value, "value")?;
         if s != FMI2_TERMINATED {
             return status_kind_not_provided(s, "Boolean");
@@ -859,13 +837,12 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
 ///
 /// # Safety
 /// `value` must be NULL or valid for writes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(
+pub unsafe fn fmi2GetStringStatus<M: SerializableModel>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    with_instance(c, Call::GetStringStatus, |_| {
+    with_instance::<M>(c, Call::GetStringStatus, |_| {
         out(value, "value")?;
         status_kind_not_provided(s, "String")
     })
@@ -877,21 +854,19 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 ///
 /// # Safety
 /// `c` must be NULL or a live component of this library (see the standard).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
-    with_instance(c, Call::EnterEventMode, |inst| inst.enter_event_mode())
+pub unsafe fn fmi2EnterEventMode<M: SerializableModel>(c: fmi2Component) -> fmi2Status {
+    with_instance::<M>(c, Call::EnterEventMode, |inst| inst.enter_event_mode())
 }
 
 /// fmi2NewDiscreteStates.
 ///
 /// # Safety
 /// `fmi2eventInfo` must be NULL or valid for writes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2NewDiscreteStates(
+pub unsafe fn fmi2NewDiscreteStates<M: SerializableModel>(
     c: fmi2Component,
     fmi2eventInfo: *mut fmi2EventInfo,
 ) -> fmi2Status {
-    with_instance(c, Call::NewDiscreteStates, |inst| {
+    with_instance::<M>(c, Call::NewDiscreteStates, |inst| {
         inst.new_discrete_states(out(fmi2eventInfo, "eventInfo")?)
     })
 }
@@ -900,9 +875,8 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
 ///
 /// # Safety
 /// `c` must be NULL or a live component of this library (see the standard).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-    with_instance(c, Call::EnterContinuousTimeMode, |inst| {
+pub unsafe fn fmi2EnterContinuousTimeMode<M: SerializableModel>(c: fmi2Component) -> fmi2Status {
+    with_instance::<M>(c, Call::EnterContinuousTimeMode, |inst| {
         inst.enter_continuous_time_mode()
     })
 }
@@ -911,14 +885,13 @@ pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2St
 ///
 /// # Safety
 /// The out-pointers must be NULL or valid for writes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+pub unsafe fn fmi2CompletedIntegratorStep<M: SerializableModel>(
     c: fmi2Component,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
     enterEventMode: *mut fmi2Boolean,
     terminateSimulation: *mut fmi2Boolean,
 ) -> fmi2Status {
-    with_instance(c, Call::CompletedIntegratorStep, |inst| {
+    with_instance::<M>(c, Call::CompletedIntegratorStep, |inst| {
         let enter = out(enterEventMode, "enterEventMode")?;
         let terminate = out(terminateSimulation, "terminateSimulation")?;
         inst.completed_integrator_step(enter, terminate)
@@ -929,22 +902,20 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 ///
 /// # Safety
 /// `c` must be NULL or a live component of this library (see the standard).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-    with_instance(c, Call::SetTime, |inst| inst.set_time(time))
+pub unsafe fn fmi2SetTime<M: SerializableModel>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    with_instance::<M>(c, Call::SetTime, |inst| inst.set_time(time))
 }
 
 /// fmi2SetContinuousStates.
 ///
 /// # Safety
 /// `x` must be NULL or point to `nx` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetContinuousStates(
+pub unsafe fn fmi2SetContinuousStates<M: SerializableModel>(
     c: fmi2Component,
     x: *const fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    with_instance(c, Call::SetContinuousStates, |inst| {
+    with_instance::<M>(c, Call::SetContinuousStates, |inst| {
         inst.set_continuous_states(slice(x, nx, "x")?)
     })
 }
@@ -953,13 +924,12 @@ pub unsafe extern "C" fn fmi2SetContinuousStates(
 ///
 /// # Safety
 /// `derivatives` must be NULL or point to `nx` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDerivatives(
+pub unsafe fn fmi2GetDerivatives<M: SerializableModel>(
     c: fmi2Component,
     derivatives: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    with_instance(c, Call::GetDerivatives, |inst| {
+    with_instance::<M>(c, Call::GetDerivatives, |inst| {
         inst.get_derivatives(slice_mut(derivatives, nx, "derivatives")?)
     })
 }
@@ -968,13 +938,12 @@ pub unsafe extern "C" fn fmi2GetDerivatives(
 ///
 /// # Safety
 /// `eventIndicators` must be NULL or point to `ni` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetEventIndicators(
+pub unsafe fn fmi2GetEventIndicators<M: SerializableModel>(
     c: fmi2Component,
     eventIndicators: *mut fmi2Real,
     ni: usize,
 ) -> fmi2Status {
-    with_instance(c, Call::GetEventIndicators, |inst| {
+    with_instance::<M>(c, Call::GetEventIndicators, |inst| {
         inst.get_event_indicators(slice_mut(eventIndicators, ni, "eventIndicators")?)
     })
 }
@@ -983,13 +952,12 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(
 ///
 /// # Safety
 /// `x` must be NULL or point to `nx` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetContinuousStates(
+pub unsafe fn fmi2GetContinuousStates<M: SerializableModel>(
     c: fmi2Component,
     x: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    with_instance(c, Call::GetContinuousStates, |inst| {
+    with_instance::<M>(c, Call::GetContinuousStates, |inst| {
         inst.get_continuous_states(slice_mut(x, nx, "x")?)
     })
 }
@@ -998,13 +966,12 @@ pub unsafe extern "C" fn fmi2GetContinuousStates(
 ///
 /// # Safety
 /// `x_nominal` must be NULL or point to `nx` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+pub unsafe fn fmi2GetNominalsOfContinuousStates<M: SerializableModel>(
     c: fmi2Component,
     x_nominal: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    with_instance(c, Call::GetNominalsOfContinuousStates, |inst| {
+    with_instance::<M>(c, Call::GetNominalsOfContinuousStates, |inst| {
         inst.get_nominals(slice_mut(x_nominal, nx, "x_nominal")?)
     })
 }

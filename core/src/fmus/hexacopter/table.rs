@@ -1,11 +1,10 @@
 //! The hexacopter's variable table. Its names are a contract with users, listed
 //! in docs/interface.md, whose variable tables are generated from this one.
 
-use super::Slot;
-use super::{FmuModel, Notice, Variable};
 use crate::control::ControlMode;
 use crate::model::{Severity, ROTOR_COUNT, VEHICLE_STATE_COUNT};
 use crate::simulator::{Simulator, EVENT_INDICATOR_COUNT, LINEARIZED_INPUT_COUNT, LINEARIZED_OUTPUT_COUNT};
+use crate::variables::{FmuInfo, FmuModel, Notice, Slot, Variable};
 
 /// The FMU's modelIdentifier: the name of its shared library.
 pub const MODEL_IDENTIFIER: &str = "Hexacopter";
@@ -907,6 +906,8 @@ fn slot_of(name: &str) -> Option<Slot> {
 }
 
 impl FmuModel for Simulator {
+    const INFO: FmuInfo = super::INFO;
+
     fn variables() -> Vec<V> {
         [
             outputs(),

@@ -16,6 +16,8 @@ use crate::variables::{FmuModel, Variable};
 struct Panicking;
 
 impl FmuModel for Panicking {
+    const INFO: crate::variables::FmuInfo = crate::fmus::hexacopter::INFO;
+
     fn variables() -> Vec<Variable<Self>> {
         Vec::new()
     }

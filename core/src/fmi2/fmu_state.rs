@@ -35,7 +35,6 @@ use serde::{Deserialize, Serialize};
 use super::instance::{CallResult, Failure, Instance};
 use super::states::{Call, Interface, State};
 use super::types::fmi2Status::*;
-use crate::simulator::Simulator;
 use crate::variables::{guid, Access, FmuModel};
 
 /// First bytes of every serialized FMU state.
@@ -340,30 +339,5 @@ impl<M: SerializableModel> Instance<M> {
             }
         }
         saved.model.check_restored()
-    }
-}
-
-impl SerializableModel for Simulator {
-    fn check_restored(&self) -> Result<(), String> {
-        let time = self.time();
-        if !time.is_finite() {
-            return Err(format!("time {time} is not finite"));
-        }
-        // The rigid-body state is not checked: a state the FMU wrote must load
-        // again, even one whose motion overflowed; the checksum guards the bytes.
-        let plant = self.plant();
-        plant
-            .airframe()
-            .validate()
-            .map_err(|e| format!("the plant's airframe is invalid: {e}"))?;
-        let max_step = plant.max_step();
-        if !(max_step.is_finite() && max_step > 0.0) {
-            return Err(format!("the plant's integration step {max_step} is not positive"));
-        }
-        let speeds = plant.rotor_speeds().iter().chain(&self.control().rotor_speeds);
-        if let Some(w) = speeds.copied().find(|w| !(w.is_finite() && *w >= 0.0)) {
-            return Err(format!("rotor speed {w} is not finite and >= 0"));
-        }
-        Ok(())
     }
 }
