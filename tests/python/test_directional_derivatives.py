@@ -142,3 +142,28 @@ def test_unknowns_and_knowns_are_checked(slave_factory, vrs, starts):
     got = s.fmu.getDirectionalDerivative([vrs["der(vz)"]], [vrs["motor_speed_cmd[1]"]], [1.0])
     # Exact tangents: only the rounding of a few products and of cos(tilt) = 1.
     assert got == [pytest.approx(2 * starts["C_T"] * 300.0 / starts["mass"], rel=1e-12)]
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_outputs_declared_independent_of_an_input_do_not_move_with_it(me_instance, model_description, vrs, seed):
+    """ModelStructure/Outputs names the inputs each output depends on: every
+    other input must have an exactly zero directional derivative on it, in
+    the paper's model and with every extra on (mode 0, where the rotor
+    commands act at once)."""
+    fmu = me_instance
+    x, u = random_point(np.random.default_rng(100 + seed))
+    fmu.setContinuousStates((ctypes.c_double * NX)(*x), NX)
+    fmu.setReal([vrs[n] for n in INPUTS], list(u))
+    dx = (ctypes.c_double * NX)()
+    fmu.getDerivatives(dx, NX)
+    declared = {o.variable.name: {d.name for d in o.dependencies} for o in model_description.outputs}
+    assert all(declared[o] is not None for o in OUTPUTS)
+    independent = 0
+    for known in INPUTS:
+        column = fmu.getDirectionalDerivative([vrs[o] for o in OUTPUTS], [vrs[known]], [1.0])
+        for output, value in zip(OUTPUTS, column):
+            if known not in declared[output]:
+                assert value == 0.0, f"{output} declared independent of {known}, but d/d{known} = {value}"
+                independent += 1
+    # Most pairs are independent: the state outputs feed through nothing.
+    assert independent > 0.7 * len(INPUTS) * len(OUTPUTS)

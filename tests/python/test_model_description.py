@@ -110,3 +110,21 @@ def test_archive_layout(fmu_path):
     html = zipfile.ZipFile(fmu_path).read("documentation/index.html").decode()
     for word in ("motor_speed_cmd[1]", "rad/s", "Frames", "(19)"):
         assert word in html
+
+
+def test_the_state_outputs_have_no_direct_feedthrough(model_description):
+    """A master may close a loop from the vehicle's state outputs to its
+    inputs without an algebraic loop: they depend on states only."""
+    inputs = {v.name for v in model_description.modelVariables if v.causality == "input"}
+    states = {d.variable.derivative.name for d in model_description.derivatives}
+    for o in model_description.outputs:
+        assert o.dependencies is not None, o.variable.name
+        names = {d.name for d in o.dependencies}
+        assert states <= names, o.variable.name
+        if o.variable.name in {"x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "roll", "pitch", "yaw",
+                               "p", "q", "r", "accel_x", "accel_z", "gyro_y"}:
+            assert not names & inputs, (o.variable.name, names & inputs)
+    feedthrough = {o.variable.name: {d.name for d in o.dependencies} & inputs for o in model_description.outputs}
+    assert feedthrough["airspeed"] == {"wind_x", "wind_y", "wind_z"}
+    assert feedthrough["motor_speed[3]"] == {"motor_speed_cmd[3]"}
+    assert feedthrough["x_error"] == {"x_ref"}

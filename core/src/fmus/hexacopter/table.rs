@@ -872,6 +872,47 @@ const LINEARIZED_OUTPUTS: [&str; 7] = [
     "torque_yaw",
 ];
 
+const ROTOR_COMMANDS: [&str; ROTOR_COUNT] = [
+    "motor_speed_cmd[1]",
+    "motor_speed_cmd[2]",
+    "motor_speed_cmd[3]",
+    "motor_speed_cmd[4]",
+    "motor_speed_cmd[5]",
+    "motor_speed_cmd[6]",
+];
+
+const ROTOR_HEALTH: [&str; ROTOR_COUNT] = [
+    "rotor_health[1]",
+    "rotor_health[2]",
+    "rotor_health[3]",
+    "rotor_health[4]",
+    "rotor_health[5]",
+    "rotor_health[6]",
+];
+
+/// The inputs each output depends on directly (at the same instant, not
+/// through a state). In mode 0 without motor dynamics the rotors run at their
+/// command at once, so the wrench and the applied speeds follow the commands
+/// (and the health) algebraically; the tracking errors follow the set
+/// points, the airspeed the wind. Every other output is a function of the
+/// states or is sampled: a master may feed the vehicle's state back into its
+/// commands without an algebraic loop.
+fn feedthrough_of(name: &str) -> Vec<&'static str> {
+    match name {
+        "thrust" | "torque_roll" | "torque_pitch" | "torque_yaw" => {
+            ROTOR_COMMANDS.iter().chain(&ROTOR_HEALTH).copied().collect()
+        }
+        "x_error" => vec!["x_ref"],
+        "y_error" => vec!["y_ref"],
+        "z_error" => vec!["z_ref"],
+        "airspeed" => vec!["wind_x", "wind_y", "wind_z"],
+        _ => ROTOR_COMMANDS
+            .iter()
+            .position(|c| name.strip_prefix("motor_speed") == c.strip_prefix("motor_speed_cmd"))
+            .map_or_else(Vec::new, |i| vec![ROTOR_COMMANDS[i]]),
+    }
+}
+
 /// Each variable's place in the linearization, found by its name.
 fn slot_of(name: &str) -> Option<Slot> {
     let motor = |prefix: &str| {
@@ -923,6 +964,11 @@ impl FmuModel for Simulator {
         .flatten()
         .map(|v| Variable {
             slot: slot_of(&v.name),
+            feedthrough: if v.causality == crate::variables::Causality::Output {
+                feedthrough_of(&v.name)
+            } else {
+                Vec::new()
+            },
             ..v
         })
         .collect()
