@@ -13,8 +13,7 @@ mod clock;
 mod linearization;
 mod model_exchange;
 
-use clock::SampleClock;
-pub use clock::SAMPLE_TOLERANCE;
+pub use clock::{SampleClock, SAMPLE_TOLERANCE};
 pub use linearization::{Tangents, LINEARIZED_INPUT_COUNT, LINEARIZED_OUTPUT_COUNT};
 pub use model_exchange::{EventUpdate, EVENT_INDICATOR_COUNT};
 

@@ -3,4 +3,7 @@
 //! for the hexacopter, `fmus/controller`, `fmus/wind`) exports the shared FMI
 //! boundary for its model with [`crate::export_fmi2!`].
 
+pub mod controller;
 pub mod hexacopter;
+pub mod parameters;
+pub mod wind;

@@ -198,51 +198,61 @@ pub trait FmuModel: Clone + Default + 'static {
     /// The model's time (s).
     fn time(&self) -> f64;
 
+    // Model Exchange and directional derivatives. The defaults are those of
+    // a Co-Simulation FMU without states or linearization: the boundary
+    // refuses Model Exchange at instantiation for it, and a directional
+    // derivative of a variable without a slot, so they are never called.
+
     /// Number of continuous states (Model Exchange).
-    const STATE_COUNT: usize;
+    const STATE_COUNT: usize = 0;
 
     /// Number of event indicators (Model Exchange).
-    const EVENT_INDICATOR_COUNT: usize;
+    const EVENT_INDICATOR_COUNT: usize = 0;
+
+    /// Number of inputs with [`Slot::Input`].
+    const LINEARIZED_INPUT_COUNT: usize = 0;
+
+    /// Number of outputs with [`Slot::Output`].
+    const LINEARIZED_OUTPUT_COUNT: usize = 0;
 
     /// Model Exchange: sets the time (s).
-    fn set_time(&mut self, time: f64);
+    fn set_time(&mut self, _time: f64) {}
 
     /// Model Exchange: writes the continuous states into `x` (STATE_COUNT long).
-    fn continuous_states(&self, x: &mut [f64]);
+    fn continuous_states(&self, _x: &mut [f64]) {}
 
     /// Model Exchange: takes the continuous states from `x` (STATE_COUNT long,
     /// finite); an error names a state the model cannot take.
-    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), String>;
+    fn set_continuous_states(&mut self, _x: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
 
     /// Model Exchange: writes the states' time derivatives into `dx`.
-    fn derivatives(&mut self, dx: &mut [f64]);
+    fn derivatives(&mut self, _dx: &mut [f64]) {}
 
     /// Model Exchange: writes the states' nominal magnitudes into `x`.
-    fn nominals(&self, x: &mut [f64]);
+    fn nominals(&self, _x: &mut [f64]) {}
 
     /// Model Exchange: writes the event indicators into `z` (EVENT_INDICATOR_COUNT long).
-    fn event_indicators(&mut self, z: &mut [f64]);
-
-    /// Number of inputs with [`Slot::Input`].
-    const LINEARIZED_INPUT_COUNT: usize;
-
-    /// Number of outputs with [`Slot::Output`].
-    const LINEARIZED_OUTPUT_COUNT: usize;
+    fn event_indicators(&mut self, _z: &mut [f64]) {}
 
     /// Tangents along a seed of states (STATE_COUNT) and inputs
     /// (LINEARIZED_INPUT_COUNT): writes those of the state derivatives
     /// (STATE_COUNT) and of the outputs (LINEARIZED_OUTPUT_COUNT). Exact.
     fn directional_derivative(
         &mut self,
-        d_states: &[f64],
-        d_inputs: &[f64],
-        d_derivatives: &mut [f64],
-        d_outputs: &mut [f64],
-    );
+        _d_states: &[f64],
+        _d_inputs: &[f64],
+        _d_derivatives: &mut [f64],
+        _d_outputs: &mut [f64],
+    ) {
+    }
 
     /// Model Exchange: one event iteration at the current time. Returns
     /// whether the continuous states changed and the next time event, if any.
-    fn event_update(&mut self) -> (bool, Option<f64>);
+    fn event_update(&mut self) -> (bool, Option<f64>) {
+        (false, None)
+    }
 }
 
 impl<M> Variable<M> {

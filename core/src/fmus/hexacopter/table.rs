@@ -2,6 +2,7 @@
 //! in docs/interface.md, whose variable tables are generated from this one.
 
 use crate::control::ControlMode;
+use crate::fmus::parameters::{allocation_parameters, controller_parameters, Configured};
 use crate::model::{Severity, ROTOR_COUNT, VEHICLE_STATE_COUNT};
 use crate::simulator::{Simulator, EVENT_INDICATOR_COUNT, LINEARIZED_INPUT_COUNT, LINEARIZED_OUTPUT_COUNT};
 use crate::variables::{FmuInfo, FmuModel, Notice, Slot, Variable};
@@ -40,18 +41,6 @@ macro_rules! per_motor {
 macro_rules! param {
     ($name:literal, $vr:expr, $unit:literal, $desc:literal, $($path:tt)+) => {
         V::parameter($name, $vr, $unit, $desc, |s| s.params.$($path)+, |s, x| s.params.$($path)+ = x)
-    };
-}
-
-/// A tunable controller gain: `gain!(name, vr, unit, description, field.path)`
-/// reads and writes `params.gains.field.path`.
-macro_rules! gain {
-    ($name:literal, $vr:expr, $unit:literal, $desc:literal, $($field:ident).+) => {
-        V::parameter($name, $vr, $unit, $desc, |s| s.params.gains.$($field).+, |s, x| {
-            s.set_gains(|g| g.$($field).+ = x)
-        })
-        .at_least(0.0)
-        .tunable()
     };
 }
 
@@ -536,37 +525,6 @@ fn surroundings() -> Vec<V> {
 
 fn airframe_parameters() -> Vec<V> {
     vec![
-        param!("mass", 200, "kg", "Total mass m (Table 3)", airframe.mass),
-        param!(
-            "g",
-            201,
-            "m/s2",
-            "Gravitational acceleration (the paper's Table 3 prints 9.98)",
-            airframe.g
-        ),
-        param!(
-            "arm_length",
-            202,
-            "m",
-            "Arm length l, centre to rotor hub",
-            airframe.arm_length
-        ),
-        param!(
-            "C_T",
-            203,
-            "N.s2/rad2",
-            "Thrust coefficient, T_i = C_T w_i^2",
-            airframe.c_t
-        )
-        .display("N/rpm2"),
-        param!(
-            "C_tau",
-            204,
-            "N.m.s2/rad2",
-            "Rotor drag torque coefficient, tau_i = C_tau w_i^2",
-            airframe.c_tau
-        )
-        .display("N.m/rpm2"),
         param!(
             "Jxx",
             205,
@@ -595,14 +553,6 @@ fn airframe_parameters() -> Vec<V> {
             "Rotational inertia of one rotor with its propeller",
             airframe.rotor_inertia
         ),
-        param!(
-            "motor_speed_max",
-            209,
-            "rad/s",
-            "Rotor speed limit (default: thrust-to-weight 2.56)",
-            airframe.motor_speed_max
-        )
-        .display("rpm"),
         param!(
             "motor_time_constant_up",
             222,
@@ -759,65 +709,6 @@ fn imu_parameters() -> Vec<V> {
     ]
 }
 
-fn controller_parameters() -> Vec<V> {
-    vec![
-        V::integer_parameter(
-            "control_mode",
-            0,
-            "0 = motor speeds in (motor_speed_cmd), 1 = attitude + altitude set points (roll_ref, pitch_ref, \
-             yaw_ref, z_ref; paper 4.1), 2 = position set points (x_ref, y_ref, z_ref, yaw_ref; paper 4.2)",
-            |s| s.params.control_mode.as_i32(),
-            |s, m| s.params.control_mode = ControlMode::try_from(m).unwrap_or_default(),
-        )
-        .range(0.0, 2.0),
-        V::boolean_parameter(
-            "fault_detection",
-            1,
-            "The internal controller knows rotor_health (perfect fault detection) and allocates around a lost rotor",
-            |s| s.params.fault_detection,
-            |s, b| s.params.fault_detection = b,
-        ),
-        param!("control_period", 217, "s", "Controller sample period", control_period)
-        .range(1e-5, 1.0)
-        .display("ms"),
-        param!("tilt_max", 218, "rad", "Largest tilt set point, hypot(roll_cmd, pitch_cmd)", limits.tilt_max)
-        .range(0.0, 1.4)
-        .display("deg"),
-        param!("vz_max", 219, "m/s", "Largest climb or sink rate set point of the altitude loop", limits.vz_max)
-        .at_least(0.0),
-        param!("v_xy_max", 220, "m/s", "Largest horizontal speed set point of the position loop", limits.velocity_xy_max)
-        .at_least(0.0),
-        param!("az_max", 221, "m/s2", "Largest vertical acceleration command of the vz loop", limits.accel_z_max)
-        .at_least(0.0),
-        gain!("Kp_roll", 300, "N.m/rad", "Roll PID proportional gain (torque per rad)", roll.kp),
-        gain!("Ki_roll", 301, "N.m/(rad.s)", "Roll PID integral gain", roll.ki),
-        gain!("Kd_roll", 302, "N.m.s/rad", "Roll PID derivative gain (on the measured rate)", roll.kd),
-        gain!("Kp_pitch", 303, "N.m/rad", "Pitch PID proportional gain (torque per rad)", pitch.kp),
-        gain!("Ki_pitch", 304, "N.m/(rad.s)", "Pitch PID integral gain", pitch.ki),
-        gain!("Kd_pitch", 305, "N.m.s/rad", "Pitch PID derivative gain (on the measured rate)", pitch.kd),
-        gain!("Kp_yaw", 306, "N.m/rad", "Yaw PID proportional gain (torque per rad)", yaw.kp),
-        gain!("Ki_yaw", 307, "N.m/(rad.s)", "Yaw PID integral gain", yaw.ki),
-        gain!("Kd_yaw", 308, "N.m.s/rad", "Yaw PID derivative gain (on the measured rate)", yaw.kd),
-        gain!("Kp_z", 309, "1/s", "Altitude PID, eq. (32): vz set point per m of error", z.kp),
-        gain!("Ki_z", 310, "1/s2", "Altitude PID integral gain, eq. (32)", z.ki),
-        gain!("Kd_z", 311, "1", "Altitude PID derivative gain on measured vz, eq. (32)", z.kd),
-        gain!("Kp_vz", 312, "1/s", "Vertical velocity PI, eq. (33): acceleration per m/s (not in the paper)", vz.kp),
-        gain!("Ki_vz", 313, "1/s2", "Vertical velocity PI integral gain, eq. (33) (not in the paper)", vz.ki),
-        gain!("Kp_x", 314, "1/s", "x position PID, eq. (34): vx set point per m (not in the paper)", x.kp),
-        gain!("Ki_x", 315, "1/s2", "x position PID integral gain, eq. (34) (not in the paper)", x.ki),
-        gain!("Kd_x", 316, "1", "x position PID derivative gain on measured vx, eq. (34) (not in the paper)", x.kd),
-        gain!("Kp_y", 317, "1/s", "y position PID, eq. (34): vy set point per m (not in the paper)", y.kp),
-        gain!("Ki_y", 318, "1/s2", "y position PID integral gain, eq. (34) (not in the paper)", y.ki),
-        gain!("Kd_y", 319, "1", "y position PID derivative gain on measured vy, eq. (34) (not in the paper)", y.kd),
-        gain!("Kp_vx", 320, "rad.s/m", "x velocity PD, eq. (35): tilt per m/s of error (Table 6)", vx.kp),
-        gain!("Kd_vx", 321, "rad.s2/m", "x velocity PD derivative gain, eq. (35) (Table 6)", vx.kd),
-        gain!("Kp_vy", 322, "rad.s/m", "y velocity PD, eq. (35): tilt per m/s of error (Table 6)", vy.kp),
-        gain!("Kd_vy", 323, "rad.s2/m", "y velocity PD derivative gain, eq. (35) (Table 6)", vy.kd),
-        gain!("Ki_vx", 324, "rad/m", "x velocity loop integral gain (not in the paper; 0: the paper's PD)", vx.ki),
-        gain!("Ki_vy", 325, "rad/m", "y velocity loop integral gain (not in the paper; 0: the paper's PD)", vy.ki),
-    ]
-}
-
 /// The continuous states by name, in the order of `VehicleState::to_array`.
 const STATES: [&str; VEHICLE_STATE_COUNT] = [
     "x",
@@ -946,6 +837,20 @@ fn slot_of(name: &str) -> Option<Slot> {
         .or_else(|| motor("motor_speed_cmd[").map(Slot::Input))
 }
 
+impl Configured for Simulator {
+    fn params(&self) -> &crate::simulator::Parameters {
+        &self.params
+    }
+
+    fn params_mut(&mut self) -> &mut crate::simulator::Parameters {
+        &mut self.params
+    }
+
+    fn set_gains(&mut self, change: impl FnOnce(&mut crate::control::Gains)) {
+        Simulator::set_gains(self, change)
+    }
+}
+
 impl FmuModel for Simulator {
     const INFO: FmuInfo = super::INFO;
 
@@ -955,10 +860,15 @@ impl FmuModel for Simulator {
             state_derivatives(),
             motor_states(),
             inputs(),
+            allocation_parameters(),
             airframe_parameters(),
             initial_pose_and_solver(),
             imu_parameters(),
-            controller_parameters(),
+            controller_parameters(
+                ControlMode::MotorSpeeds,
+                "0 = motor speeds in (motor_speed_cmd), 1 = attitude + altitude set points (roll_ref, pitch_ref, \
+                 yaw_ref, z_ref; paper 4.1), 2 = position set points (x_ref, y_ref, z_ref, yaw_ref; paper 4.2)",
+            ),
         ]
         .into_iter()
         .flatten()

@@ -1,0 +1,251 @@
+//! The controller FMU: the hexacopter's cascaded PID (the same
+//! [`CascadedPid`] the plant runs internally in modes 1 and 2) as a
+//! Co-Simulation FMU of its own. It reads the measured vehicle state (named as
+//! the plant's outputs), the set points and the rotor health, samples on its
+//! own clock every `control_period`, and writes `motor_speed_cmd[1..6]`.
+
+mod table;
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::{CascadedPid, ControlMode, ControlOutput, Gains, Measurement, Setpoints};
+use crate::fmi2::fmu_state::SerializableModel;
+use crate::model::{Allocation, EulerAngles, ParamError, HEXA_X, ROTOR_COUNT};
+use crate::simulator::{Parameters, SimError, MAX_WORK_PER_STEP};
+use crate::variables::{flag, Capability, DefaultExperiment, FmuInfo, Interfaces};
+
+pub use table::MODEL_IDENTIFIER;
+
+/// What the controller FMU says of itself.
+pub const INFO: FmuInfo = FmuInfo {
+    model_name: "HexacopterController",
+    model_identifier: MODEL_IDENTIFIER,
+    description: "The hexacopter's cascaded PID controller (Le & Nam 2015, section 4) with its fault-aware \
+                  rotor allocation: measured state and set points in, rotor speed commands out",
+    interfaces: Interfaces::CoSimulation,
+    capabilities: CAPABILITIES,
+    default_experiment: DefaultExperiment {
+        start: 0.0,
+        stop: 30.0,
+        step: 0.001,
+    },
+};
+
+/// The controller FMU's capability flags.
+pub const CAPABILITIES: &[Capability] = &[
+    flag(
+        "needsExecutionTool",
+        Interfaces::CoSimulation,
+        false,
+        "The shared library is the whole FMU.",
+    ),
+    flag(
+        "canBeInstantiatedOnlyOncePerProcess",
+        Interfaces::CoSimulation,
+        false,
+        "Instances share no global state.",
+    ),
+    flag(
+        "canNotUseMemoryManagementFunctions",
+        Interfaces::CoSimulation,
+        true,
+        "The importer's memory callbacks are never called.",
+    ),
+    flag(
+        "canGetAndSetFMUstate",
+        Interfaces::CoSimulation,
+        true,
+        "The whole instance (loops' memory, sample clock) is saved and restored bit for bit.",
+    ),
+    flag(
+        "canSerializeFMUstate",
+        Interfaces::CoSimulation,
+        true,
+        "A saved state serializes to the same self-checking byte format as the hexacopter's.",
+    ),
+    flag(
+        "providesDirectionalDerivative",
+        Interfaces::CoSimulation,
+        false,
+        "A sampled controller: its outputs change only at its samples.",
+    ),
+    flag(
+        "canHandleVariableCommunicationStepSize",
+        Interfaces::CoSimulation,
+        true,
+        "Any communication step: the samples fall on their own clock, not on the steps.",
+    ),
+    flag(
+        "canInterpolateInputs",
+        Interfaces::CoSimulation,
+        false,
+        "Inputs are held over a step (a sampled controller reads them at its instants).",
+    ),
+    Capability {
+        flag: "maxOutputDerivativeOrder",
+        interfaces: Interfaces::CoSimulation,
+        value: model_description::FlagValue::Count(0),
+        meaning: "The commands are piecewise constant: no output derivatives.",
+    },
+    flag(
+        "canRunAsynchronuously",
+        Interfaces::CoSimulation,
+        false,
+        "fmi2DoStep computes the whole step before it returns.",
+    ),
+];
+
+/// The measured vehicle state the controller reads (inputs named as the
+/// plant's outputs).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct MeasuredState {
+    /// x, y, z (m), earth frame, z up.
+    pub position: [f64; 3],
+    /// vx, vy, vz (m/s), earth frame.
+    pub velocity: [f64; 3],
+    /// roll, pitch, yaw (rad), ZYX.
+    pub attitude: [f64; 3],
+    /// p, q, r (rad/s), body frame.
+    pub rates: [f64; 3],
+}
+
+impl MeasuredState {
+    fn measurement(&self) -> Measurement {
+        let [roll, pitch, yaw] = self.attitude;
+        Measurement {
+            position: self.position.into(),
+            velocity: self.velocity.into(),
+            euler: EulerAngles { roll, pitch, yaw },
+            rates: self.rates.into(),
+        }
+    }
+}
+
+/// One controller instance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Controller {
+    /// Parameters: the airframe values the allocation needs, the mode (1 or
+    /// 2), gains, limits, control_period, fault_detection; the rest unused.
+    pub params: Parameters,
+    /// The measured state (inputs).
+    pub measured: MeasuredState,
+    /// The set points (inputs); `motor_speeds` unused.
+    pub setpoints: Setpoints,
+    /// Rotor health (inputs), in [0, 1].
+    pub health: [f64; ROTOR_COUNT],
+    pid: CascadedPid,
+    output: ControlOutput,
+    clock: crate::simulator::SampleClock,
+    time: f64,
+}
+
+impl Default for Controller {
+    fn default() -> Self {
+        let params = Parameters {
+            control_mode: ControlMode::Position,
+            ..Parameters::default()
+        };
+        let pid = build(&params).expect("the default parameters are valid");
+        Self {
+            params,
+            measured: MeasuredState::default(),
+            setpoints: Setpoints::default(),
+            health: [1.0; ROTOR_COUNT],
+            pid,
+            output: ControlOutput::default(),
+            clock: crate::simulator::SampleClock::new(0.0, params.control_period),
+            time: 0.0,
+        }
+    }
+}
+
+fn build(params: &Parameters) -> Result<CascadedPid, SimError> {
+    params.airframe.validate()?;
+    if !(params.control_period.is_finite() && params.control_period > 0.0) {
+        return Err(ParamError::NotPositive {
+            name: "control_period",
+            value: params.control_period,
+        }
+        .into());
+    }
+    let airframe = &params.airframe;
+    let allocation = Allocation::new(&HEXA_X, airframe.arm_length, airframe.c_t, airframe.c_tau);
+    let mut pid = CascadedPid::with_allocation(airframe, &allocation, params.gains, params.limits);
+    pid.set_mode(params.control_mode);
+    Ok(pid)
+}
+
+impl Controller {
+    /// Builds the loops from the parameters and starts the clock at `start` (s).
+    pub fn initialize(&mut self, start: f64) -> Result<(), SimError> {
+        self.pid = build(&self.params)?;
+        self.output = ControlOutput::default();
+        self.clock = crate::simulator::SampleClock::new(start, self.params.control_period);
+        self.time = start;
+        Ok(())
+    }
+
+    /// Advances from `time` by `h` (s): a sample at every instant of the
+    /// controller's clock in [time, time + h), each reading the inputs as the
+    /// importer set them for this step; the commands are held in between.
+    pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
+        let end = time + h;
+        let work = self.clock.count_in(h);
+        if work.is_nan() || work > MAX_WORK_PER_STEP {
+            return Err(SimError::StepTooLong { h, work });
+        }
+        if self.clock.is_unresolved_at(end) {
+            return Err(SimError::TimeResolution { time: end });
+        }
+        while self.clock.next_time() < end - self.clock.tolerance() {
+            if self.params.fault_detection {
+                self.pid.set_rotor_health(&self.health);
+            }
+            self.output = self.pid.update(
+                &self.measured.measurement(),
+                &self.setpoints,
+                self.params.control_period,
+            );
+            self.clock.tick();
+        }
+        self.time = end;
+        Ok(())
+    }
+
+    /// The time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// What the controller decided at its last sample.
+    pub fn output(&self) -> &ControlOutput {
+        &self.output
+    }
+
+    /// Changes the gains (tunable) between samples.
+    pub fn set_gains(&mut self, change: impl FnOnce(&mut Gains)) {
+        change(&mut self.params.gains);
+        self.pid.set_gains(self.params.gains);
+    }
+}
+
+impl SerializableModel for Controller {
+    fn check_restored(&self) -> Result<(), String> {
+        if !self.time.is_finite() {
+            return Err(format!("time {} is not finite", self.time));
+        }
+        self.params
+            .airframe
+            .validate()
+            .map_err(|e| format!("the airframe is invalid: {e}"))?;
+        if let Some(w) = self
+            .output
+            .rotor_speeds
+            .iter()
+            .find(|w| !(w.is_finite() && **w >= 0.0))
+        {
+            return Err(format!("rotor speed command {w} is not finite and >= 0"));
+        }
+        Ok(())
+    }
+}
