@@ -205,7 +205,8 @@ pub const CAPABILITIES: &[Capability] = &[
         "canInterpolateInputs",
         Interfaces::CoSimulation,
         true,
-        "fmi2SetRealInputDerivatives makes a Real input ramp linearly over the next communication step.",
+        "fmi2SetRealInputDerivatives makes motor_speed_cmd and the set-point inputs ramp linearly over the \
+         next communication step; the wind, external loads and rotor health hold their values.",
     ),
     Capability {
         flag: "maxOutputDerivativeOrder",
