@@ -225,3 +225,34 @@ fn with_every_noise_parameter_zero_the_imu_is_ideal() {
         assert_eq!(r.gyro, sim.state().rates);
     }
 }
+
+#[test]
+fn the_readings_do_not_depend_on_the_communication_step() {
+    // Closed loop (mode 2) with an IMU at 250 Hz and noise: a controller
+    // sample and an IMU instant fall together every 4 ms, inside a 10 ms step
+    // or at the end of a 1 ms one. The IMU reads first in both.
+    let run = |h: f64, steps: usize| {
+        let mut sim = noisy_simulator(11, 0.004);
+        sim.params.control_mode = hexacopter::control::ControlMode::Position;
+        sim.initialize(0.0).unwrap();
+        sim.inputs.x = 2.0;
+        sim.inputs.z = 3.0;
+        let mut out = Vec::new();
+        for k in 0..steps {
+            sim.step(k as f64 * h, h).unwrap();
+            if ((k + 1) as f64 * h / 0.02).fract().abs() < 1e-9 {
+                let r = sim.imu_reading();
+                out.push([r.accel.x, r.accel.y, r.accel.z, r.gyro.x, r.gyro.y, r.gyro.z]);
+            }
+        }
+        out
+    };
+    let fine = run(1e-3, 2000);
+    let coarse = run(1e-2, 200);
+    assert_eq!(fine.len(), coarse.len());
+    for (a, b) in fine.iter().zip(&coarse) {
+        for k in 0..6 {
+            assert!((a[k] - b[k]).abs() < 1e-9, "{a:?} vs {b:?}");
+        }
+    }
+}

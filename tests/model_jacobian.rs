@@ -453,3 +453,59 @@ fn plant_functions_use_the_plants_current_point() {
         m.output_directional_derivative(x, u, &d_state, &d_w)
     );
 }
+
+/// The vehicle's tangents where the extra terms vanish: no external force
+/// or torque, still air. They must still be the derivatives (1/m along a
+/// force, 1/J along a torque, finite with drag at zero airspeed).
+#[test]
+fn the_vehicle_tangents_are_right_where_the_extra_terms_are_zero() {
+    use hexacopter::model::{MotorLag, Surroundings};
+    for drag in [false, true] {
+        let airframe = Airframe {
+            body_drag: if drag { [0.3, 0.3, 0.5] } else { [0.0; 3] },
+            rotor_drag: if drag { 8e-4 } else { 0.0 },
+            motor_time_constant: MotorLag::default(),
+            ..Airframe::default()
+        };
+        let (mut plant, _) =
+            Hexacopter::new(airframe, RigidBodyState::at_rest(Vector3::new(0.0, 0.0, 10.0))).unwrap();
+        plant
+            .set_rotor_speeds(&[airframe.hover_speed(); ROTOR_COUNT])
+            .unwrap();
+        plant.set_surroundings(&Surroundings::default());
+        let zero_state = [0.0; VEHICLE_STATE_COUNT];
+        let along = |k: usize| {
+            let mut d = [0.0; INPUT_COUNT];
+            d[k] = 1.0;
+            jacobian::directional_derivative(&plant, &zero_state, &d)
+        };
+        // force_ext_z is input 6 + 3 + 2, torque_ext_x input 6 + 6.
+        let dz = along(ROTOR_COUNT + 5).derivatives;
+        assert!(
+            (dz[5] - 1.0 / airframe.mass).abs() < 1e-15,
+            "drag {drag}: d(az)/dFz = {}",
+            dz[5]
+        );
+        let dp = along(ROTOR_COUNT + 6).derivatives;
+        assert!(
+            (dp[10] - 1.0 / airframe.inertia[0]).abs() < 1e-12,
+            "drag {drag}: d(p')/dtau_x = {}",
+            dp[10]
+        );
+        for k in 0..INPUT_COUNT {
+            assert!(
+                along(k).derivatives.iter().all(|d| d.is_finite()),
+                "drag {drag}: input {k}"
+            );
+        }
+        for j in 0..VEHICLE_STATE_COUNT {
+            let mut d = [0.0; VEHICLE_STATE_COUNT];
+            d[j] = 1.0;
+            let t = jacobian::directional_derivative(&plant, &d, &[0.0; INPUT_COUNT]);
+            assert!(
+                t.derivatives.iter().all(|d| d.is_finite()),
+                "drag {drag}: state {j}"
+            );
+        }
+    }
+}

@@ -362,12 +362,14 @@ impl Simulator {
                 // the start of the next step, after the importer has set that
                 // step's inputs.
                 while t < end - tolerance {
-                    if controlled && self.controller_clock.is_due(t) {
-                        self.sample(t - time);
-                        continue;
-                    }
+                    // At a common instant the IMU reads first, the forces
+                    // up to the instant, as it does at a step's end.
                     if self.imu_clock.is_some_and(|c| c.is_due(t)) {
                         self.sample_imu(t);
+                        continue;
+                    }
+                    if controlled && self.controller_clock.is_due(t) {
+                        self.sample(t - time);
                         continue;
                     }
                     let clocks = [controlled.then_some(self.controller_clock), self.imu_clock];

@@ -141,7 +141,8 @@ impl Hexacopter {
     /// The loads at state `s` under the current command and surroundings.
     fn loads_at(&self, s: &VehicleState) -> Loads {
         let (w, w_rate) = self.vehicle.rotor_speeds_and_rates(&s.rotors, &self.command);
-        self.vehicle.loads(&s.body, &w, &w_rate, &self.surroundings)
+        self.vehicle
+            .loads(&s.body, &w, &w_rate, &self.surroundings, false)
     }
 
     /// Integrates over `duration` (s) with RK4 sub-steps of at most the maximum step.
@@ -157,14 +158,16 @@ impl Hexacopter {
                     let surroundings = &self.surroundings;
                     self.state = rk4_step(&self.state, h, |s| VehicleState {
                         body: RigidBodyState::zero(),
-                        ..vehicle.derivative(s, command, surroundings)
+                        ..vehicle.derivative(s, command, surroundings, false)
                     });
                 }
                 return;
             }
             if dynamic {
                 let (vehicle, command, surroundings) = (&self.vehicle, &self.command, &self.surroundings);
-                self.state = rk4_step(&self.state, h, |s| vehicle.derivative(s, command, surroundings));
+                self.state = rk4_step(&self.state, h, |s| {
+                    vehicle.derivative(s, command, surroundings, false)
+                });
             } else {
                 let (body, loads) = (&self.vehicle.body, &self.held_loads);
                 self.state.body = rk4_step(&self.state.body, h, |s| rigid_body::derivative(body, loads, s));
@@ -178,7 +181,7 @@ impl Hexacopter {
     /// surroundings, ignoring the ground.
     pub fn derivative(&self) -> VehicleState {
         self.vehicle
-            .derivative(&self.state, &self.command, &self.surroundings)
+            .derivative(&self.state, &self.command, &self.surroundings, false)
     }
 
     /// Time derivative of the rigid-body state, ignoring the ground.

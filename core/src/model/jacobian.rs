@@ -235,7 +235,7 @@ pub fn directional_derivative(
         torque: part(ROTOR_COUNT + 6),
         health: std::array::from_fn(|i| u[ROTOR_COUNT + 9 + i]),
     };
-    let derivatives = tangents(&vehicle.derivative(&x, &command, &surroundings).to_array());
+    let derivatives = tangents(&vehicle.derivative(&x, &command, &surroundings, true).to_array());
     let (w, _) = vehicle.rotor_speeds_and_rates(&x.rotors, &command);
     let (thrust, torque) = vehicle.rotor_wrench(&w, &surroundings.health);
     let e = EulerAngles::from_quaternion(&x.body.attitude);

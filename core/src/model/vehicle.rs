@@ -205,12 +205,17 @@ impl Vehicle {
 
     /// Everything that acts on the body at rigid-body state `s` with rotor
     /// speeds `w` (rad/s) changing at `w_rate` (rad/s^2), in `surroundings`.
+    /// The terms beyond the paper are left out where they are zero, so that
+    /// the paper's model is computed as the paper's, unless `all_terms`: a
+    /// derivative along an external force needs the term even where the
+    /// force is zero (dual numbers compare by value).
     pub fn loads<T: RealField + Copy>(
         &self,
         s: &RigidBodyState<T>,
         w: &[T; ROTOR_COUNT],
         w_rate: &[T; ROTOR_COUNT],
         surroundings: &Surroundings<T>,
+        all_terms: bool,
     ) -> Loads<T> {
         let eta = &surroundings.health;
         let (thrust, torque) = self.rotor_wrench(w, eta);
@@ -219,7 +224,7 @@ impl Vehicle {
         let rotor_momentum = j_r * (0..ROTOR_COUNT).fold(T::zero(), |sum, i| sum + spin(i) * w[i]);
         let mut loads = Loads::paper(thrust, torque, rotor_momentum);
         let external = surroundings.force != Vector3::zeros() || surroundings.torque != Vector3::zeros();
-        if !(self.loads_vary_with_state() || external) {
+        if !(all_terms || self.loads_vary_with_state() || external) {
             return loads;
         }
         loads.extras = true;
@@ -230,7 +235,14 @@ impl Vehicle {
         if self.has_drag() {
             let air = rotation_matrix(&s.attitude).transpose() * (s.velocity - surroundings.wind);
             let cd = self.body_drag.map(convert::<f64, T>);
-            let mut force = -air.component_mul(&cd) * air.norm();
+            // |v_a| v_a is differentiable at v_a = 0 (with derivative 0), but
+            // |v_a| alone is not: still air gets the limit, not 0/0.
+            let speed = air.norm();
+            let mut force = if speed > T::zero() {
+                -air.component_mul(&cd) * speed
+            } else {
+                Vector3::zeros()
+            };
             let k_d: T = convert(self.rotor_drag);
             if self.rotor_drag != 0.0 {
                 for i in 0..ROTOR_COUNT {
@@ -248,15 +260,17 @@ impl Vehicle {
     }
 
     /// The time derivative of the whole state under the clamped rotor
-    /// commands `command` (rad/s), ignoring the ground.
+    /// commands `command` (rad/s), ignoring the ground; `all_terms` as for
+    /// [`Self::loads`].
     pub fn derivative<T: RealField + Copy>(
         &self,
         s: &VehicleState<T>,
         command: &[T; ROTOR_COUNT],
         surroundings: &Surroundings<T>,
+        all_terms: bool,
     ) -> VehicleState<T> {
         let (w, w_rate) = self.rotor_speeds_and_rates(&s.rotors, command);
-        let loads = self.loads(&s.body, &w, &w_rate, surroundings);
+        let loads = self.loads(&s.body, &w, &w_rate, surroundings, all_terms);
         VehicleState {
             body: rigid_body::derivative(&self.body.cast(), &loads, &s.body),
             rotors: w_rate,

@@ -124,16 +124,8 @@ impl Simulator {
         let rotors_before = self.plant.vehicle_state().rotors;
         // Normally exactly one sample is due. If the importer jumped over
         // sample instants, each sampled part runs once, at the latest one.
-        if self.is_controlled() && self.controller_clock.is_due(self.time) {
-            self.controller_clock.catch_up(self.time);
-            self.sample(0.0);
-        }
+        // The IMU reads before the controller acts, as in Co-Simulation.
         self.apply_inputs();
-        if !self.plant.vehicle().has_motor_dynamics() {
-            let command = *self.plant.rotor_commands();
-            self.plant.set_rotor_states(&command);
-        }
-        states_changed |= self.plant.vehicle_state().rotors != rotors_before;
         match self.imu_clock {
             Some(clock) if clock.is_due(self.time) => {
                 if let Some(clock) = &mut self.imu_clock {
@@ -144,6 +136,16 @@ impl Simulator {
             None if !self.params.imu.is_ideal() => self.sample_imu(self.time),
             _ => {}
         }
+        if self.is_controlled() && self.controller_clock.is_due(self.time) {
+            self.controller_clock.catch_up(self.time);
+            self.sample(0.0);
+        }
+        self.apply_inputs();
+        if !self.plant.vehicle().has_motor_dynamics() {
+            let command = *self.plant.rotor_commands();
+            self.plant.set_rotor_states(&command);
+        }
+        states_changed |= self.plant.vehicle_state().rotors != rotors_before;
         if self.params.ground_contact {
             // Touchdown: the impact is perfectly inelastic, as in Co-Simulation.
             states_changed |= !self.on_ground && self.plant.touch_down();
