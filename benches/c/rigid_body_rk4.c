@@ -14,10 +14,11 @@
    computes it once per rotor command, so the baseline is, if anything, the
    slower of the two by those 24 multiply-adds per stage.
 
-   Build and run:  gcc -O2 -o rigid_body_rk4 rigid_body_rk4.c -lm && ./rigid_body_rk4 [steps]
-   Prints nanoseconds per step and the final state, which must still be a
-   hover at the origin (the state is printed so that the loop cannot be
-   optimized away). */
+   Build and run:  gcc -O2 -o rigid_body_rk4 rigid_body_rk4.c -lm && ./rigid_body_rk4 [steps] [repeats]
+   Times `repeats` runs of `steps` steps each and prints the median of their
+   nanoseconds per step, with the final state, which must still be a hover at
+   the origin (the state is printed so that the loop cannot be optimized
+   away). */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <stdio.h>
@@ -109,10 +110,18 @@ static double seconds(void) {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
+static int by_value(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+enum { MAX_REPEATS = 101 };
+
 int main(int argc, char **argv) {
-  const long steps = argc > 1 ? atol(argv[1]) : 20000000;
-  if (steps <= 0) {
-    fprintf(stderr, "usage: %s [steps > 0]\n", argv[0]);
+  const long steps = argc > 1 ? atol(argv[1]) : 2000000;
+  const int repeats = argc > 2 ? atoi(argv[2]) : 11;
+  if (steps <= 0 || repeats < 1 || repeats > MAX_REPEATS) {
+    fprintf(stderr, "usage: %s [steps > 0] [repeats in 1..%d]\n", argv[0], MAX_REPEATS);
     return 1;
   }
   const Airframe a = table3();
@@ -122,12 +131,16 @@ int main(int argc, char **argv) {
   double w[ROTORS];
   for (int i = 0; i < ROTORS; i++) w[i] = hover;
 
-  const double start = seconds();
-  for (long k = 0; k < steps; k++) rk4_step(&a, w, s, 1e-3);
-  const double elapsed = seconds() - start;
+  double ns[MAX_REPEATS];
+  for (int r = 0; r < repeats; r++) {
+    const double start = seconds();
+    for (long k = 0; k < steps; k++) rk4_step(&a, w, s, 1e-3);
+    ns[r] = 1e9 * (seconds() - start) / steps;
+  }
+  qsort(ns, repeats, sizeof ns[0], by_value);
 
-  printf("C baseline, one RK4 step of 1 ms: %.1f ns/step (%ld steps; hover at %.1f rad/s, final z = %.3e m, "
-         "q0 = %.15f)\n",
-         1e9 * elapsed / steps, steps, hover, s[X + 2], s[Q]);
+  printf("C baseline, one RK4 step of 1 ms: %.1f ns/step median of %d runs of %ld steps (min %.1f, max %.1f; "
+         "hover at %.1f rad/s, final z = %.3e m, q0 = %.15f)\n",
+         ns[repeats / 2], repeats, steps, ns[0], ns[repeats - 1], hover, s[X + 2], s[Q]);
   return 0;
 }

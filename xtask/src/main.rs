@@ -2,7 +2,7 @@
 //! - `fmu`: build the release library and package `target/fmu/Hexacopter.fmu`
 //! - `simulate [scenario]`: build the FMU and run a paper scenario through fmpy
 //! - `test`: every test (Rust, then the FMU through fmpy, libcosimpy and C)
-//! - `bench`: the benchmarks and the C baseline
+//! - `bench [--baseline LIB XML]`: the benchmarks and the C baseline
 
 #![forbid(unsafe_code)]
 
@@ -21,8 +21,8 @@ fn main() -> ExitCode {
         Some("fmu") => fmu::build().map(|path| println!("wrote {}", path.display())),
         Some("simulate") => simulate(&args[1..]),
         Some("test") => test(),
-        Some("bench") => bench(),
-        _ => Err("usage: cargo xtask fmu | simulate [scenario] [--airframe NAME] | test | bench".to_string()),
+        Some("bench") => bench(&args[1..]),
+        _ => Err("usage: cargo xtask fmu | simulate [scenario] [--airframe NAME] | test | bench [--baseline LIB XML]".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -87,13 +87,54 @@ fn test() -> Result<(), String> {
         .arg(&fmu))
 }
 
-/// Criterion's physics step, then in the same run the plain C baseline of
-/// the same step (`benches/c/rigid_body_rk4.c`), the C harness timing
-/// fmi2DoStep through the library, and the wall time of the 50 s scenario in
-/// fmpy: one run on one machine, so the figures can be read as ratios.
-fn bench() -> Result<(), String> {
+/// The fmi2DoStep cases of `benches/c/fmu_step.c`, with what they are.
+const FMU_CASES: [(&str, &str); 4] = [
+    ("mode0_off", "`fmi2DoStep` 1 ms, mode 0 (open loop), extras off"),
+    (
+        "mode2_off",
+        "`fmi2DoStep` 1 ms, mode 2 (controller + physics), extras off",
+    ),
+    ("mode0_on", "`fmi2DoStep` 1 ms, mode 0, all extras on"),
+    ("mode2_on", "`fmi2DoStep` 1 ms, mode 2, all extras on"),
+];
+
+/// Steps of 1 ms counted under callgrind per case.
+const CALLGRIND_STEPS: u64 = 20_000;
+
+/// `bench [--baseline <libhexacopter.so> <modelDescription.xml>]`: criterion's
+/// physics step, then in the same run the plain C baseline of the same step
+/// (`benches/c/rigid_body_rk4.c`), the C harness timing fmi2DoStep through
+/// the library in its four cases (`benches/c/fmu_step.c`), the instructions
+/// per step of those cases under callgrind, and the wall time of the 50 s
+/// scenario in fmpy; then a summary with every time as a ratio to the C
+/// baseline of this run. With `--baseline`, another build of the library
+/// (an older commit, with its own model description) is counted under
+/// callgrind as well, in the cases it has, and compared instruction for
+/// instruction.
+fn bench(args: &[String]) -> Result<(), String> {
+    let baseline = match args {
+        [] => None,
+        [flag, library, xml] if flag == "--baseline" => {
+            let absolute = |path: &String| std::fs::canonicalize(path).map_err(|e| format!("{path}: {e}"));
+            Some((absolute(library)?, absolute(xml)?))
+        }
+        _ => {
+            return Err(
+                "usage: cargo xtask bench [--baseline <libhexacopter.so> <modelDescription.xml>]".into(),
+            )
+        }
+    };
+    system::ensure(&[system::VALGRIND])?;
     run(cargo().args(["bench", "--bench", "physics_step"]))?;
-    fmu::build()?;
+    let rust_ns = criterion_estimate_ns("rk4_step_1ms_hover")?;
+    let rust_command_ns = criterion_estimate_ns("rotor_command_and_rk4_step_1ms_hover")?;
+    let fmu = fmu::build()?;
+    let xml = fmu.with_file_name("modelDescription.xml");
+    let library = fmu
+        .parent()
+        .and_then(Path::parent)
+        .ok_or("the FMU is not in <target>/fmu")?
+        .join("release/libhexacopter.so");
     let official = python::fmi2_headers()?;
     run(Command::new("gcc").args([
         "-O2",
@@ -102,12 +143,169 @@ fn bench() -> Result<(), String> {
         "benches/c/rigid_body_rk4.c",
         "-lm",
     ]))?;
-    run(&mut Command::new("target/rigid_body_rk4"))?;
+    let c_output = output(&mut Command::new("target/rigid_body_rk4"))?;
+    let c_ns = ns_per_step(c_output.lines().next().unwrap_or_default())
+        .ok_or_else(|| format!("rigid_body_rk4 printed no ns/step: {c_output}"))?;
     run(Command::new("gcc")
         .args(["-O2", "-o", "target/fmu_step", "benches/c/fmu_step.c", "-ldl"])
         .arg(format!("-I{}", official.display())))?;
-    run(Command::new("target/fmu_step")
-        .arg("target/release/libhexacopter.so")
-        .arg(hexacopter::variables::guid::<hexacopter::simulator::Simulator>()))?;
-    run(Command::new(python::venv()?).args(["benches/scenario_wall_time.py", "target/fmu/Hexacopter.fmu"]))
+    let fmu_output = output(Command::new("target/fmu_step").arg(&library).arg(&xml))?;
+    let fmu_ns = FMU_CASES.map(|(case, _)| {
+        fmu_output
+            .lines()
+            .find(|line| line.split_whitespace().next() == Some(case))
+            .and_then(ns_per_step)
+    });
+    let instructions = FMU_CASES
+        .iter()
+        .map(|(case, _)| instructions_per_step(&library, &xml, case, "current"))
+        .collect::<Result<Vec<_>, _>>()?;
+    let old_instructions = match &baseline {
+        Some((old_library, old_xml)) => FMU_CASES
+            .iter()
+            .filter(|(case, _)| case.ends_with("_off"))
+            .map(|(case, _)| instructions_per_step(old_library, old_xml, case, "baseline"))
+            .collect::<Result<Vec<_>, _>>()?,
+        None => Vec::new(),
+    };
+    run(Command::new(python::venv()?)
+        .args(["benches/scenario_wall_time.py"])
+        .arg(&fmu))?;
+
+    println!(
+        "\nSummary of this run: times as ratios to the C baseline measured in it (C: medians of \
+         repetitions; criterion: its slope estimate)\n"
+    );
+    println!("| what | time | ratio |\n|---|---|---|");
+    let row = |what: &str, ns: f64| println!("| {what} | {ns:.1} ns | {:.2} |", ns / c_ns);
+    row("C baseline, one RK4 step (`benches/c/rigid_body_rk4.c`)", c_ns);
+    row("Rust physics, one RK4 step (criterion)", rust_ns);
+    row(
+        "Rust physics, rotor command + one RK4 step (criterion)",
+        rust_command_ns,
+    );
+    for ((_, what), ns) in FMU_CASES.iter().zip(fmu_ns) {
+        match ns {
+            Some(ns) => row(what, ns),
+            None => return Err(format!("fmu_step printed no time for: {what}")),
+        }
+    }
+    if let [Some(off0), Some(off2), Some(on0), Some(on2)] = fmu_ns {
+        println!(
+            "\nAll extras on cost {:.2} times the extras-off step in mode 0, {:.2} times in mode 2.",
+            on0 / off0,
+            on2 / off2
+        );
+    }
+    println!("\nInstructions per `fmi2DoStep` of 1 ms (callgrind, {CALLGRIND_STEPS} steps per case):\n");
+    if old_instructions.is_empty() {
+        println!("| case | instructions |\n|---|---|");
+        for ((case, _), ir) in FMU_CASES.iter().zip(&instructions) {
+            println!("| {case} | {ir:.0} |");
+        }
+    } else {
+        println!("| case | this library | baseline library | ratio |\n|---|---|---|---|");
+        for (((case, _), ir), old) in FMU_CASES.iter().zip(&instructions).zip(&old_instructions) {
+            println!("| {case} | {ir:.0} | {old:.0} | {:.3} |", ir / old);
+        }
+        for ((case, _), ir) in FMU_CASES.iter().zip(&instructions).skip(old_instructions.len()) {
+            println!("| {case} | {ir:.0} | (not in the baseline) | |");
+        }
+    }
+    println!(
+        "\ncallgrind profiles: target/callgrind/<library>.<case>.out (callgrind_annotate --inclusive=yes)"
+    );
+    Ok(())
+}
+
+/// Runs a command in the workspace root, echoes and returns its standard output.
+fn output(command: &mut Command) -> Result<String, String> {
+    let out = command
+        .current_dir(root())
+        .output()
+        .map_err(|e| format!("{command:?}: {e}"))?;
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    print!("{text}");
+    if out.status.success() {
+        Ok(text)
+    } else {
+        Err(format!(
+            "{command:?} failed ({}): {}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        ))
+    }
+}
+
+/// The number before the first "ns/step" of a line.
+fn ns_per_step(line: &str) -> Option<f64> {
+    let before = &line[..line.find(" ns/step")?];
+    before.rsplit(' ').next()?.parse().ok()
+}
+
+/// Criterion's estimate (ns) of its last run of `name`, from its
+/// estimates.json: the slope of the time against the iteration count (the
+/// figure criterion prints; it leaves out the per-sample overhead that the
+/// sample mean and median include), or the median where there is no slope.
+fn criterion_estimate_ns(name: &str) -> Result<f64, String> {
+    let path = root()
+        .join("target/criterion")
+        .join(name)
+        .join("new/estimates.json");
+    let json = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let section = ["\"slope\":{", "\"median\":{"]
+        .iter()
+        .find_map(|key| json.find(key).map(|at| &json[at..]))
+        .ok_or_else(|| format!("{}: neither slope nor median", path.display()))?;
+    let key = "\"point_estimate\":";
+    let value = &section[section.find(key).ok_or("no point_estimate in estimates.json")? + key.len()..];
+    let end = value.find([',', '}']).unwrap_or(value.len());
+    value[..end]
+        .trim()
+        .parse()
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Instructions per fmi2DoStep of `case` (those executed inside fmi2DoStep,
+/// callgrind --toggle-collect, divided by the steps); the profile is kept in
+/// target/callgrind/<label>.<case>.out.
+fn instructions_per_step(library: &Path, xml: &Path, case: &str, label: &str) -> Result<f64, String> {
+    let dir = root().join("target/callgrind");
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let mut command = Command::new("valgrind");
+    command
+        .args(["--tool=callgrind", "--toggle-collect=fmi2DoStep"])
+        .arg(format!(
+            "--callgrind-out-file={}",
+            dir.join(format!("{label}.{case}.out")).display()
+        ))
+        .arg("target/fmu_step")
+        .arg(library)
+        .arg(xml)
+        .args([
+            "--case",
+            case,
+            "--repeats",
+            "1",
+            "--steps",
+            &CALLGRIND_STEPS.to_string(),
+        ]);
+    let out = command
+        .current_dir(root())
+        .output()
+        .map_err(|e| format!("{command:?}: {e}"))?;
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    if !out.status.success() {
+        return Err(format!("{command:?} failed ({}): {stderr}", out.status));
+    }
+    let collected = stderr
+        .lines()
+        .find_map(|line| line.split_once("Collected :").map(|(_, n)| n.trim().to_string()))
+        .ok_or_else(|| format!("callgrind reported no count: {stderr}"))?;
+    let ir: f64 = collected
+        .parse()
+        .map_err(|e| format!("callgrind count {collected}: {e}"))?;
+    let per_step = ir / CALLGRIND_STEPS as f64;
+    println!("callgrind, {label} library, {case}: {per_step:.0} instructions per fmi2DoStep of 1 ms");
+    Ok(per_step)
 }
