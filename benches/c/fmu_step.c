@@ -27,9 +27,10 @@
    description without the extras' variables (an older library) runs the
    extras-off cases only.
 
-   A repetition times `steps` steps of every selected case, one case after the
-   other (cases interleaved, so that a change in the machine's load hits all of
-   them); each case prints the median of the repetitions' ns per step.
+   A repetition times `steps` steps of every selected case, block by block
+   with the cases in turn (interleaved, so that a change in the machine's load
+   hits all of them alike); each case prints the median of the repetitions' ns
+   per step, and a line "runs <case>: ..." with every repetition's.
 
    Under callgrind, count instructions per step of one case with
      valgrind --tool=callgrind --toggle-collect=fmi2DoStep ./fmu_step lib.so md.xml
@@ -39,8 +40,9 @@
    Build: gcc -O2 -o fmu_step fmu_step.c -ldl -I<FMI 2.0 headers>
    Usage: fmu_step <library.so> <modelDescription.xml> [--steps N] [--repeats R]
                    [--case NAME]...
-   Output: one line per case, "<case> <median> ns/step ...", then a line
-   "skipped <case> ..." for each case the model description cannot run. */
+   Output: a line "skipped <case> ..." for each case the model description
+   cannot run, then per case "<case> <median> ns/step ..." and
+   "runs <case>: <ns per step of each repetition>". */
 #define _POSIX_C_SOURCE 199309L
 #include <dlfcn.h>
 #include <stdio.h>
@@ -249,22 +251,19 @@ static int setup(Run *run, fmi2CallbackFunctions *cb) {
   return 1;
 }
 
-/* ns per step of `steps` steps, in blocks of BLOCK from the start state; 0 on failure. */
-static double measure(Run *run, long steps) {
-  double elapsed = 0;
-  for (long done = 0; done < steps; done += BLOCK) {
-    const long n = steps - done < BLOCK ? steps - done : BLOCK;
-    if (SetFMUstate(run->c, run->start) != fmi2OK) return fail("fmi2SetFMUstate failed", run->spec->name);
-    fmi2Status status = fmi2OK;
-    const double t0 = now();
-    for (long k = 0; k < n; k++) status |= DoStep(run->c, k * 1e-3, 1e-3, fmi2True);
-    elapsed += now() - t0;
-    double z;
-    if (status != fmi2OK) return fail("fmi2DoStep did not return fmi2OK", run->spec->name);
-    if (GetReal(run->c, &run->z, 1, &z) != fmi2OK || !(z > Z_MIN)) return fail("the vehicle left the air", run->spec->name);
-    if (z < run->z_min) run->z_min = z;
-  }
-  return elapsed / steps;
+/* Nanoseconds of `n` steps from the start state; negative on failure. */
+static double measure_block(Run *run, long n) {
+  if (SetFMUstate(run->c, run->start) != fmi2OK) return fail("fmi2SetFMUstate failed", run->spec->name) - 1.0;
+  fmi2Status status = fmi2OK;
+  const double t0 = now();
+  for (long k = 0; k < n; k++) status |= DoStep(run->c, k * 1e-3, 1e-3, fmi2True);
+  const double elapsed = now() - t0;
+  double z;
+  if (status != fmi2OK) return fail("fmi2DoStep did not return fmi2OK", run->spec->name) - 1.0;
+  if (GetReal(run->c, &run->z, 1, &z) != fmi2OK || !(z > Z_MIN))
+    return fail("the vehicle left the air", run->spec->name) - 1.0;
+  if (z < run->z_min) run->z_min = z;
+  return elapsed;
 }
 
 int main(int argc, char **argv) {
@@ -318,9 +317,18 @@ int main(int argc, char **argv) {
     if (!setup(&runs[count], &cb)) return 3;
     count++;
   }
-  for (int r = 0; r < repeats; r++)
-    for (int k = 0; k < count; k++)
-      if (!(runs[k].ns[r] = measure(&runs[k], steps))) return 4;
+  /* Block by block, the cases in turn: a change of the machine's load hits them all alike. */
+  for (int r = 0; r < repeats; r++) {
+    for (long done = 0; done < steps; done += BLOCK) {
+      const long n = steps - done < BLOCK ? steps - done : BLOCK;
+      for (int k = 0; k < count; k++) {
+        const double elapsed = measure_block(&runs[k], n);
+        if (elapsed < 0) return 4;
+        runs[k].ns[r] += elapsed;
+      }
+    }
+    for (int k = 0; k < count; k++) runs[k].ns[r] /= steps;
+  }
   for (int k = 0; k < count; k++) {
     double sorted[MAX_REPEATS];
     memcpy(sorted, runs[k].ns, repeats * sizeof(double));
@@ -328,6 +336,9 @@ int main(int argc, char **argv) {
     printf("%s %.1f ns/step median of %d (min %.1f, max %.1f; lowest z %.2f m): fmi2DoStep of 1 ms, %s\n",
            runs[k].spec->name, sorted[repeats / 2], repeats, sorted[0], sorted[repeats - 1], runs[k].z_min,
            runs[k].spec->label);
+    printf("runs %s:", runs[k].spec->name);
+    for (int r = 0; r < repeats; r++) printf(" %.1f", runs[k].ns[r]);
+    printf("\n");
     FreeFMUstate(runs[k].c, &runs[k].start);
     FreeInstance(runs[k].c);
   }

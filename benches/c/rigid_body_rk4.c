@@ -15,8 +15,8 @@
    slower of the two by those 24 multiply-adds per stage.
 
    Build and run:  gcc -O2 -o rigid_body_rk4 rigid_body_rk4.c -lm && ./rigid_body_rk4 [steps] [repeats]
-   Times `repeats` runs of `steps` steps each and prints the median of their
-   nanoseconds per step, with the final state, which must still be a hover at
+   Times `repeats` runs of `steps` steps each and prints their nanoseconds per
+   step ("runs: ..."), then their median, with the final state, which must still be a hover at
    the origin (the state is printed so that the loop cannot be optimized
    away). */
 #define _POSIX_C_SOURCE 199309L
@@ -137,6 +137,9 @@ int main(int argc, char **argv) {
     for (long k = 0; k < steps; k++) rk4_step(&a, w, s, 1e-3);
     ns[r] = 1e9 * (seconds() - start) / steps;
   }
+  printf("runs:");
+  for (int r = 0; r < repeats; r++) printf(" %.1f", ns[r]);
+  printf("\n");
   qsort(ns, repeats, sizeof ns[0], by_value);
 
   printf("C baseline, one RK4 step of 1 ms: %.1f ns/step median of %d runs of %ld steps (min %.1f, max %.1f; "

@@ -98,6 +98,11 @@ const FMU_CASES: [(&str, &str); 4] = [
     ("mode2_on", "`fmi2DoStep` 1 ms, mode 2, all extras on"),
 ];
 
+/// Rounds of the C baseline and the fmi2DoStep harness in turn, and the
+/// repetitions of each per round.
+const ROUNDS: usize = 5;
+const REPEATS_PER_ROUND: usize = 3;
+
 /// Steps of 1 ms counted under callgrind per case.
 const CALLGRIND_STEPS: u64 = 20_000;
 
@@ -108,9 +113,9 @@ const CALLGRIND_STEPS: u64 = 20_000;
 /// per step of those cases under callgrind, and the wall time of the 50 s
 /// scenario in fmpy; then a summary with every time as a ratio to the C
 /// baseline of this run. With `--baseline`, another build of the library
-/// (an older commit, with its own model description) is counted under
-/// callgrind as well, in the cases it has, and compared instruction for
-/// instruction.
+/// (an older commit, with its own model description) is timed and counted
+/// under callgrind as well, in the extras-off cases, and compared
+/// instruction for instruction.
 fn bench(args: &[String]) -> Result<(), String> {
     let baseline = match args {
         [] => None,
@@ -143,19 +148,44 @@ fn bench(args: &[String]) -> Result<(), String> {
         "benches/c/rigid_body_rk4.c",
         "-lm",
     ]))?;
-    let c_output = output(&mut Command::new("target/rigid_body_rk4"))?;
-    let c_ns = ns_per_step(c_output.lines().next().unwrap_or_default())
-        .ok_or_else(|| format!("rigid_body_rk4 printed no ns/step: {c_output}"))?;
     run(Command::new("gcc")
         .args(["-O2", "-o", "target/fmu_step", "benches/c/fmu_step.c", "-ldl"])
         .arg(format!("-I{}", official.display())))?;
-    let fmu_output = output(Command::new("target/fmu_step").arg(&library).arg(&xml))?;
-    let fmu_ns = FMU_CASES.map(|(case, _)| {
-        fmu_output
-            .lines()
-            .find(|line| line.split_whitespace().next() == Some(case))
-            .and_then(ns_per_step)
-    });
+    // The C baseline and the harness in turn, so that both see the machine's
+    // load of the same minutes; medians over every repetition of every round.
+    let mut c_runs = Vec::new();
+    let mut fmu_runs = FMU_CASES.map(|_| Vec::new());
+    // The baseline library has the extras-off cases only (the first two).
+    let mut old_runs = [Vec::new(), Vec::new()];
+    for round in 1..=ROUNDS {
+        println!("round {round} of {ROUNDS}");
+        let c_output =
+            output(Command::new("target/rigid_body_rk4").args(["2000000", &REPEATS_PER_ROUND.to_string()]))?;
+        c_runs.extend(repetitions(&c_output, "runs:")?);
+        let fmu_output = output(
+            Command::new("target/fmu_step")
+                .arg(&library)
+                .arg(&xml)
+                .args(["--repeats", &REPEATS_PER_ROUND.to_string()]),
+        )?;
+        for ((case, _), runs) in FMU_CASES.iter().zip(&mut fmu_runs) {
+            runs.extend(repetitions(&fmu_output, &format!("runs {case}:"))?);
+        }
+        if let Some((old_library, old_xml)) = &baseline {
+            let mut command = Command::new("target/fmu_step");
+            command.arg(old_library).arg(old_xml);
+            for (case, _) in &FMU_CASES[..2] {
+                command.args(["--case", case]);
+            }
+            let old_output = output(command.args(["--repeats", &REPEATS_PER_ROUND.to_string()]))?;
+            for ((case, _), runs) in FMU_CASES.iter().zip(&mut old_runs) {
+                runs.extend(repetitions(&old_output, &format!("runs {case}:"))?);
+            }
+        }
+    }
+    let c_ns = median(&mut c_runs);
+    let fmu_ns = fmu_runs.map(|mut runs| median(&mut runs));
+    let old_ns = old_runs.map(|mut runs| (!runs.is_empty()).then(|| median(&mut runs)));
     let instructions = FMU_CASES
         .iter()
         .map(|(case, _)| instructions_per_step(&library, &xml, case, "current"))
@@ -173,8 +203,10 @@ fn bench(args: &[String]) -> Result<(), String> {
         .arg(&fmu))?;
 
     println!(
-        "\nSummary of this run: times as ratios to the C baseline measured in it (C: medians of \
-         repetitions; criterion: its slope estimate)\n"
+        "\nSummary of this run: times as ratios to the C baseline measured in it (C programs: \
+         medians of {} repetitions, {ROUNDS} rounds of the baseline and the harness in turn; \
+         criterion: its slope estimate)\n",
+        ROUNDS * REPEATS_PER_ROUND
     );
     println!("| what | time | ratio |\n|---|---|---|");
     let row = |what: &str, ns: f64| println!("| {what} | {ns:.1} ns | {:.2} |", ns / c_ns);
@@ -185,18 +217,19 @@ fn bench(args: &[String]) -> Result<(), String> {
         rust_command_ns,
     );
     for ((_, what), ns) in FMU_CASES.iter().zip(fmu_ns) {
-        match ns {
-            Some(ns) => row(what, ns),
-            None => return Err(format!("fmu_step printed no time for: {what}")),
+        row(what, ns);
+    }
+    for ((_, what), ns) in FMU_CASES.iter().zip(old_ns) {
+        if let Some(ns) = ns {
+            row(&format!("{what}, baseline library"), ns);
         }
     }
-    if let [Some(off0), Some(off2), Some(on0), Some(on2)] = fmu_ns {
-        println!(
-            "\nAll extras on cost {:.2} times the extras-off step in mode 0, {:.2} times in mode 2.",
-            on0 / off0,
-            on2 / off2
-        );
-    }
+    let [off0, off2, on0, on2] = fmu_ns;
+    println!(
+        "\nAll extras on cost {:.2} times the extras-off step in mode 0, {:.2} times in mode 2.",
+        on0 / off0,
+        on2 / off2
+    );
     println!("\nInstructions per `fmi2DoStep` of 1 ms (callgrind, {CALLGRIND_STEPS} steps per case):\n");
     if old_instructions.is_empty() {
         println!("| case | instructions |\n|---|---|");
@@ -237,10 +270,22 @@ fn output(command: &mut Command) -> Result<String, String> {
     }
 }
 
-/// The number before the first "ns/step" of a line.
-fn ns_per_step(line: &str) -> Option<f64> {
-    let before = &line[..line.find(" ns/step")?];
-    before.rsplit(' ').next()?.parse().ok()
+/// The numbers after `prefix` on the line of `text` that starts with it:
+/// the ns per step of each repetition, as the C programs print them.
+fn repetitions(text: &str, prefix: &str) -> Result<Vec<f64>, String> {
+    let line = text
+        .lines()
+        .find_map(|line| line.strip_prefix(prefix))
+        .ok_or_else(|| format!("no line \"{prefix} ...\" in: {text}"))?;
+    line.split_whitespace()
+        .map(|n| n.parse().map_err(|e| format!("{prefix} {n}: {e}")))
+        .collect()
+}
+
+/// The median (the upper one of an even count).
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
 }
 
 /// Criterion's estimate (ns) of its last run of `name`, from its
