@@ -5,10 +5,13 @@
 //! does not declare. The tests below fail when `docs/interface.md` is behind
 //! the code.
 
+use hexacopter_core::fmus::controller::Controller;
 use hexacopter_core::fmus::hexacopter::CAPABILITIES;
+use hexacopter_core::fmus::wind::WindField;
 use hexacopter_core::simulator::Simulator;
 use hexacopter_core::variables::model_description;
 use hexacopter_core::variables::Interfaces;
+use hexacopter_core::variables::{Capability, FmuModel};
 use model_description::{
     format_f64, Causality, FmiModelDescription, ScalarVariable, Variability, VariableType,
 };
@@ -82,15 +85,15 @@ const NOT_A_FLAG: &str = "n/a";
 
 /// One row per flag name; a flag declared for both interfaces with different
 /// values would be two entries of [`CAPABILITIES`] and shows both values.
-fn capability_table() -> Table {
+fn capability_table(capabilities: &[Capability]) -> Table {
     let mut names: Vec<&str> = Vec::new();
-    for c in CAPABILITIES {
+    for c in capabilities {
         if !names.contains(&c.flag) {
             names.push(c.flag);
         }
     }
     let value = |flag: &str, applies: fn(Interfaces) -> bool| {
-        CAPABILITIES
+        capabilities
             .iter()
             .find(|c| c.flag == flag && applies(c.interfaces))
             .map_or(NOT_A_FLAG.to_string(), |c| c.value.to_string())
@@ -98,7 +101,7 @@ fn capability_table() -> Table {
     let rows = names
         .iter()
         .map(|&flag| {
-            let meanings: Vec<&str> = CAPABILITIES
+            let meanings: Vec<&str> = capabilities
                 .iter()
                 .filter(|c| c.flag == flag)
                 .map(|c| c.meaning)
@@ -291,7 +294,7 @@ pub fn interface_md_blocks() -> Vec<(&'static str, String)> {
             "state-derivatives",
             variable_table(&md, "locals", Some(Causality::Local)).markdown(),
         ),
-        ("capabilities", capability_table().markdown()),
+        ("capabilities", capability_table(CAPABILITIES).markdown()),
         ("states", state_table(&md).markdown()),
         ("log-categories", log_category_table(&md).markdown()),
     ]
@@ -426,10 +429,58 @@ pub fn index_html() -> String {
         name = escape(&md.model_name),
         version = escape(md.version.as_deref().unwrap_or("")),
         description = escape(md.description.as_deref().unwrap_or("")),
-        capabilities = capability_table().html(),
+        capabilities = capability_table(CAPABILITIES).html(),
         categories = log_category_table(&md).html(),
         variables = variable_table(&md, "variables", None).html(),
         guid = escape(&md.guid),
+    )
+}
+
+/// The page of a Co-Simulation FMU beside the hexacopter: what it is, its
+/// capabilities, log categories and variables, from its model description.
+fn co_simulation_html<M: FmuModel>(about: &str) -> String {
+    let md = model_description::<M>();
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{name} FMU</title>\n\
+         <style>body{{font-family:sans-serif;max-width:70em;margin:2em auto}}td,th{{padding:2px 8px;\
+         border-bottom:1px solid #ddd;text-align:left}}</style></head>\n\
+         <body>\n<h1>{name} FMU {version}</h1>\n<p>{description}</p>\n{about}\n<h2>Capabilities</h2>\n\
+         {capabilities}{ERRORS}\n<h2>Log categories</h2>\n{categories}\n<h2>Variables</h2>\n\
+         {variables}<p>GUID {guid}</p>\n</body>\n</html>\n",
+        name = escape(&md.model_name),
+        version = escape(md.version.as_deref().unwrap_or("")),
+        description = escape(md.description.as_deref().unwrap_or("")),
+        capabilities = capability_table(M::INFO.capabilities).html(),
+        categories = log_category_table(&md).html(),
+        variables = variable_table(&md, "variables", None).html(),
+        guid = escape(&md.guid),
+    )
+}
+
+/// The controller FMU's page.
+pub fn controller_html() -> String {
+    co_simulation_html::<Controller>(
+        "<p>The cascaded PID of the Hexacopter FMU's control modes 1 and 2 (the same code), as a Co-Simulation \
+         FMU of its own: its inputs are the vehicle's measured state, named as the Hexacopter FMU's outputs \
+         (x, y, z, vx, vy, vz, roll, pitch, yaw, p, q, r), the set points and the rotor health; its outputs \
+         the rotor speed commands motor_speed_cmd[1..6], named as the Hexacopter FMU's inputs. It samples \
+         every control_period on its own clock, whatever the communication step, and holds its commands in \
+         between. Its parameters are the Hexacopter FMU's, under the same names: the gains and limits, and \
+         the airframe values its allocation needs (mass, g, arm_length, C_T, C_tau, motor_speed_max). See \
+         the project's docs/interface.md and docs/conventions.md.</p>",
+    )
+}
+
+/// The wind FMU's page.
+pub fn wind_html() -> String {
+    co_simulation_html::<WindField>(
+        "<p>A wind field for the Hexacopter FMU's wind_x, wind_y, wind_z inputs (earth frame, z up, m/s): a \
+         mean wind from mean_wind_direction (an angle from earth +x toward +y), an optional (1 - cos) gust, \
+         and Dryden turbulence after MIL-F-8785C at low altitude, whose intensities follow turbulence_w20 \
+         (the wind at 6 m: light 7.7, moderate 15.4, severe 23.2 m/s) and whose length scales follow the \
+         vehicle's altitude, the input z. The filters take the mean wind speed (at least \
+         turbulence_airspeed_min) as the speed at which the frozen turbulence passes a hovering vehicle. \
+         Seeded: the same seed gives the same wind, bit for bit, and the FMU state holds the generator.</p>",
     )
 }
 

@@ -1,13 +1,15 @@
-//! `cargo xtask fmu`: the release library packaged with its model description
-//! and documentation as `target/fmu/Hexacopter.fmu`, byte-reproducible (two
-//! builds from nothing give the same bytes; tests/python/test_c_boundary.py).
+//! `cargo xtask fmu`: each FMU's release library packaged with its model
+//! description and documentation as `target/fmu/<modelIdentifier>.fmu`,
+//! byte-reproducible (two builds from nothing give the same bytes;
+//! tests/python/test_c_boundary.py).
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use hexacopter_core::fmus::hexacopter::MODEL_IDENTIFIER;
+use hexacopter_core::fmus::controller::Controller;
+use hexacopter_core::fmus::wind::WindField;
 use hexacopter_core::simulator::Simulator;
-use hexacopter_core::variables::model_description_xml;
+use hexacopter_core::variables::{model_description_xml, FmuModel};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
@@ -18,10 +20,19 @@ use crate::{cargo, documentation, header, root, run};
 /// builds from nothing in fresh directories.
 const TARGET_DIR_VARIABLE: &str = "XTASK_FMU_TARGET_DIR";
 
-/// Builds the FMU and returns its path.
+/// Builds the three FMUs into `target/fmu/` and returns the hexacopter's path.
 pub fn build() -> Result<PathBuf, String> {
+    build_all().map(|paths| paths[0].clone())
+}
+
+/// Builds every FMU of the workspace: `Hexacopter.fmu`,
+/// `HexacopterController.fmu`, `Wind.fmu`, in that order.
+pub fn build_all() -> Result<Vec<PathBuf>, String> {
     let mut build = cargo();
-    build.args(["build", "--release", "--lib", "--package", "hexacopter"]);
+    build.args(["build", "--release", "--lib"]);
+    for package in ["hexacopter", "hexacopter-controller-fmu", "wind-fmu"] {
+        build.args(["--package", package]);
+    }
     let target = match std::env::var_os(TARGET_DIR_VARIABLE) {
         Some(dir) => {
             build.arg("--target-dir").arg(root().join(&dir));
@@ -31,21 +42,35 @@ pub fn build() -> Result<PathBuf, String> {
     };
     run(&mut build)?;
     header::generate()?;
-    let library = target.join("release/libhexacopter.so");
-    let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
-    let xml = model_description_xml::<Simulator>();
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
-    // Kept beside the archive for reading and for tests.
+    // The hexacopter's model description is also kept beside the archives,
+    // for reading and for tests.
+    let xml = model_description_xml::<Simulator>();
     std::fs::write(out_dir.join("modelDescription.xml"), &xml).map_err(|e| e.to_string())?;
+    Ok(vec![
+        package::<Simulator>(&target, "libhexacopter.so", &documentation::index_html())?,
+        package::<Controller>(
+            &target,
+            "libHexacopterController.so",
+            &documentation::controller_html(),
+        )?,
+        package::<WindField>(&target, "libWind.so", &documentation::wind_html())?,
+    ])
+}
 
-    let html = documentation::index_html();
+/// Writes `target/fmu/<modelIdentifier>.fmu` of model `M` from its built library.
+fn package<M: FmuModel>(target: &Path, library: &str, html: &str) -> Result<PathBuf, String> {
+    let identifier = M::INFO.model_identifier;
+    let library = target.join("release").join(library);
+    let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
+    let xml = model_description_xml::<M>();
     let entries: [(String, &[u8]); 3] = [
         ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), &binary),
+        (format!("binaries/linux64/{identifier}.so"), &binary),
         ("documentation/index.html".into(), html.as_bytes()),
     ];
-    let path = out_dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
+    let path = target.join("fmu").join(format!("{identifier}.fmu"));
     let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut zip = ZipWriter::new(file);
     // A fixed timestamp and fixed permissions make the archive a function of its contents.

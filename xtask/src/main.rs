@@ -18,7 +18,11 @@ use std::process::{Command, ExitCode};
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
-        Some("fmu") => fmu::build().map(|path| println!("wrote {}", path.display())),
+        Some("fmu") => fmu::build_all().map(|paths| {
+            for path in paths {
+                println!("wrote {}", path.display());
+            }
+        }),
         Some("simulate") => simulate(&args[1..]),
         Some("test") => test(),
         Some("bench") => bench(&args[1..]),
