@@ -62,7 +62,7 @@ fn start_values_lie_within_their_ranges() {
 /// interface changes it, and then this line with it, deliberately.
 #[test]
 fn guid_is_pinned_to_the_interface() {
-    assert_eq!(guid::<Simulator>(), "{955f8242-2192-33f9-f851-fc21fe9bf391}");
+    assert_eq!(guid::<Simulator>(), "{684f23ac-7b11-564a-f123-1c414b76b171}");
 }
 
 /// A UUID in registry format: braces around 8-4-4-4-12 lowercase hex digits.

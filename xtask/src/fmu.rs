@@ -48,7 +48,7 @@ pub fn build_all() -> Result<Vec<PathBuf>, String> {
     // for reading and for tests.
     let xml = model_description_xml::<Simulator>();
     std::fs::write(out_dir.join("modelDescription.xml"), &xml).map_err(|e| e.to_string())?;
-    Ok(vec![
+    let fmus = vec![
         package::<Simulator>(&target, "libhexacopter.so", &documentation::index_html())?,
         package::<Controller>(
             &target,
@@ -56,7 +56,11 @@ pub fn build_all() -> Result<Vec<PathBuf>, String> {
             &documentation::controller_html(),
         )?,
         package::<WindField>(&target, "libWind.so", &documentation::wind_html())?,
-    ])
+    ];
+    for path in crate::ssp::generate(&out_dir)? {
+        println!("wrote {}", path.display());
+    }
+    Ok(fmus)
 }
 
 /// Writes `target/fmu/<modelIdentifier>.fmu` of model `M` from its built library.

@@ -10,6 +10,7 @@ mod documentation;
 mod fmu;
 mod header;
 mod python;
+mod ssp;
 mod system;
 
 use std::path::{Path, PathBuf};
@@ -26,7 +27,7 @@ fn main() -> ExitCode {
         Some("simulate") => simulate(&args[1..]),
         Some("test") => test(),
         Some("bench") => bench(&args[1..]),
-        _ => Err("usage: cargo xtask fmu | simulate [scenario] [--airframe NAME] | test | bench [--baseline LIB XML]".to_string()),
+        _ => Err("usage: cargo xtask fmu | simulate [scenario] [--airframe NAME] | simulate closed_loop [--master NAME] | test | bench [--baseline LIB XML]".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -71,6 +72,18 @@ fn simulate(args: &[String]) -> Result<(), String> {
         Some(first) if !first.starts_with("--") => (first.as_str(), &args[1..]),
         _ => ("section_4_2", args),
     };
+    // A coupled system of systems/ runs through a master, a scenario through fmpy.
+    let system = root().join("systems").join(format!("{scenario}.ssp"));
+    if system.exists() {
+        system::ensure(&[system::LIBTBB])?;
+        return run(Command::new(python)
+            .arg("scripts/closed_loop.py")
+            .arg("--ssp")
+            .arg(&system)
+            .args(options)
+            .arg("--out")
+            .arg(root().join("results")));
+    }
     run(Command::new(python)
         .arg("scripts/simulate.py")
         .arg(scenario)
@@ -82,7 +95,7 @@ fn simulate(args: &[String]) -> Result<(), String> {
 }
 
 fn test() -> Result<(), String> {
-    system::ensure(&[system::VALGRIND])?;
+    system::ensure(&[system::VALGRIND, system::LIBTBB])?;
     run(cargo().args(["test", "--workspace"]))?;
     let fmu = fmu::build()?;
     let python = python::venv()?;
@@ -133,7 +146,7 @@ fn bench(args: &[String]) -> Result<(), String> {
             )
         }
     };
-    system::ensure(&[system::VALGRIND])?;
+    system::ensure(&[system::VALGRIND, system::LIBTBB])?;
     run(cargo().args(["bench", "--bench", "physics_step"]))?;
     let rust_ns = criterion_estimate_ns("rk4_step_1ms_hover")?;
     let rust_command_ns = criterion_estimate_ns("rotor_command_and_rk4_step_1ms_hover")?;

@@ -6,10 +6,12 @@ use std::process::Command;
 
 use crate::run;
 
-/// A program the tests run and the Debian package that provides it.
+/// A program or shared library the tests need and the Debian package that provides it.
 pub struct Tool {
-    /// The program, as looked up on PATH.
+    /// The program, as looked up on PATH, or the library's soname.
     pub program: &'static str,
+    /// Whether `program` is a shared library (looked up with ldconfig).
+    pub library: bool,
     /// The Debian package to install when it is missing.
     pub package: &'static str,
 }
@@ -17,8 +19,28 @@ pub struct Tool {
 /// valgrind: the C boundary's memory and leak checks (tests/python/test_valgrind.py).
 pub const VALGRIND: Tool = Tool {
     program: "valgrind",
+    library: false,
     package: "valgrind",
 };
+
+/// Intel's TBB, which ecospy's libecos needs (the ecos master of the coupled system).
+pub const LIBTBB: Tool = Tool {
+    program: "libtbb.so.12",
+    library: true,
+    package: "libtbb12",
+};
+
+fn present(tool: &Tool) -> bool {
+    let check = if tool.library {
+        format!("ldconfig -p | grep -q '{}'", tool.program)
+    } else {
+        format!("command -v {}", tool.program)
+    };
+    Command::new("sh")
+        .args(["-c", &check])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
 
 fn on_path(program: &str) -> bool {
     Command::new("sh")
@@ -37,7 +59,7 @@ fn is_root() -> bool {
 /// Makes sure every tool is on PATH, installing the missing ones' packages
 /// with apt-get when running as root.
 pub fn ensure(tools: &[Tool]) -> Result<(), String> {
-    let missing: Vec<&Tool> = tools.iter().filter(|t| !on_path(t.program)).collect();
+    let missing: Vec<&Tool> = tools.iter().filter(|t| !present(t)).collect();
     if missing.is_empty() {
         return Ok(());
     }
@@ -55,7 +77,7 @@ pub fn ensure(tools: &[Tool]) -> Result<(), String> {
         .args(["-qq", "install", "-y", "--no-install-recommends"])
         .args(&packages)
         .env("DEBIAN_FRONTEND", "noninteractive"))?;
-    match missing.iter().find(|t| !on_path(t.program)) {
+    match missing.iter().find(|t| !present(t)) {
         Some(t) => Err(format!(
             "{} is still missing after installing {}",
             t.program, t.package

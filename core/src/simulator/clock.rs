@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 /// Relative tolerance (of the sample period) within which a time counts as a
 /// sample instant, so that communication points that are sums of rounded steps
 /// neither miss a sample nor create a sliver segment.
-pub const SAMPLE_TOLERANCE: f64 = 1e-9;
+pub const SAMPLE_TOLERANCE: f64 = 1e-6;
 
 /// The instants at which a sampled part (the controller, the IMU) runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -1,0 +1,192 @@
+"""The coupled system (systems/closed_loop.ssp: the hexacopter in mode 0, the
+controller FMU and the wind FMU) run by four independent masters, with the
+same results table for each:
+
+    python scripts/closed_loop.py --master fmpy --ssp systems/closed_loop.ssp --out results
+
+Masters and their quirks (each handled here, so that the one system file
+serves all four):
+- fmpy (`fmpy.ssp.simulate_ssp`): sets every declared input to 0.0 before the
+  first step and ignores the SSD's parameter bindings, so the bindings are
+  passed as its `parameter_set` (names prefixed with the component); it labels
+  each row with the time at the start of the step whose results it holds.
+- libcosim (libcosimpy `CosimExecution.from_ssp_file`): applies the parameter
+  set bound in each component (one at system level is ignored), takes the step
+  size as an argument (ns), refuses connections to the system boundary.
+- ecos (ecospy `EcosSimulation`): applies a named parameter set at `init`;
+  needs Debian's libtbb12.
+- fmucontainer (fmu-manipulation-toolbox): builds one container FMU from the
+  SSP for fmpy's `simulate_fmu`; its SSP reader ignores the parameter
+  bindings, so they are given to the container as start values; its embedded
+  FMUs are named after their files.
+All four step every FMU with the same fixed step and exchange values between
+steps (Jacobi): the controller's command reaches the plant one step after the
+state it was computed from.
+"""
+
+import argparse
+import pathlib
+import sys
+import tempfile
+import time
+import zipfile
+import xml.etree.ElementTree as ET
+from types import SimpleNamespace
+
+import numpy as np
+
+SSD = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
+SSV = "{http://ssp-standard.org/SSP1/SystemStructureParameterValues}"
+MASTERS = ["fmpy", "libcosim", "ecos", "fmucontainer"]
+RECORDED = ["x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "p", "q", "r"]
+
+
+def read_system(ssp):
+    """Components of the SSD: {name: (source, {parameter: value})}, the
+    parameter set's name, and the fixed step of the OSP annotation."""
+    with zipfile.ZipFile(ssp) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    components, set_name = {}, None
+    for c in root.iter(f"{SSD}Component"):
+        values = {}
+        for ps in c.iter(f"{SSV}ParameterSet"):
+            set_name = ps.get("name")
+            for p in ps.iter(f"{SSV}Parameter"):
+                typed = next(iter(p))
+                kind = typed.tag.split("}")[1]
+                raw = typed.get("value")
+                values[p.get("name")] = {"Real": float, "Integer": int, "Boolean": lambda b: b == "true"}[kind](raw)
+        components[c.get("name")] = (c.get("source"), values)
+    step = next(float(a.get("baseStepSize")) for a in root.iter()
+                if a.tag.endswith("FixedStepAlgorithm"))
+    stop = float(root.find(f"{SSD}DefaultExperiment").get("stopTime"))
+    return components, set_name, step, stop
+
+
+def run_fmpy(ssp, components, set_name, step, stop):
+    from fmpy.ssp.simulation import simulate_ssp
+    parameters = [SimpleNamespace(name=f"{c}.{n}", value=v) for c, (_, vs) in components.items()
+                  for n, v in vs.items()]
+    r = simulate_ssp(str(ssp), stop_time=stop, step_size=step,
+                     parameter_set=SimpleNamespace(parameters=parameters))
+    # Row k holds the values after the step that starts at its time label.
+    return {"time": r["time"] + step, **{n: r[f"plant.{n}"] for n in RECORDED}}
+
+
+def run_libcosim(ssp, components, set_name, step, stop):
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    log_output_level(CosimLogLevel.ERROR)
+    directory = tempfile.mkdtemp(prefix="closed-loop-")
+    zipfile.ZipFile(ssp).extractall(directory)
+    execution = CosimExecution.from_ssp_file(directory, step_size=round(step * 1e9))
+    plant = next(i.index for i in execution.slave_infos() if i.name.decode() == "plant")
+    variables = {v.name.decode(): v.reference for v in execution.slave_variables(plant)}
+    refs = [variables[n] for n in RECORDED]
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    steps = round(stop / step)
+    rows = np.empty((steps, len(refs)))
+    for k in range(steps):
+        assert execution.step(1)
+        rows[k] = observer.last_real_values(plant, refs)
+    return {"time": (np.arange(steps) + 1) * step, **{n: rows[:, i] for i, n in enumerate(RECORDED)}}
+
+
+def run_ecos(ssp, components, set_name, step, stop):
+    from ecospy import EcosSimulation
+    steps = round(stop / step)
+    rows = np.empty((steps, len(RECORDED)))
+    with EcosSimulation(ssp_path=str(ssp), step_size=step) as sim:
+        sim.init(parameter_set=set_name)
+        for k in range(steps):
+            sim.step(1)
+            rows[k] = [sim.get_real(f"plant::{n}") for n in RECORDED]
+    return {"time": (np.arange(steps) + 1) * step, **{n: rows[:, i] for i, n in enumerate(RECORDED)}}
+
+
+def build_container(ssp, components, step, directory):
+    """The container FMU of the system, with the parameter bindings as start values."""
+    from fmu_manipulation_toolbox.assembly import Assembly
+    directory = pathlib.Path(directory)
+    local = directory / pathlib.Path(ssp).name
+    local.write_bytes(pathlib.Path(ssp).read_bytes())
+    assembly = Assembly(local.name, fmu_directory=directory, default_step_size=step)
+    embedded = {pathlib.Path(n).name: n for n in assembly.root.fmu_names_list}
+    for source, values in components.values():
+        fmu = embedded[pathlib.Path(source).name]
+        for name, value in values.items():
+            assembly.root.add_start_value(fmu, name, str(int(value) if isinstance(value, bool) else value))
+    assembly.make_fmu()
+    return directory / local.with_suffix(".fmu").name
+
+
+def run_fmucontainer(ssp, components, set_name, step, stop):
+    from fmpy import simulate_fmu
+    directory = tempfile.mkdtemp(prefix="closed-loop-container-")
+    container = build_container(ssp, components, step, directory)
+    prefix = pathlib.Path(components["plant"][0]).stem.lower()
+    r = simulate_fmu(str(container), stop_time=stop, step_size=step, output_interval=step,
+                     output=[f"{prefix}.{n}" for n in RECORDED])
+    # The first row is the initial state; drop it, as the other masters record after each step.
+    return {"time": r["time"][1:], **{n: r[f"{prefix}.{n}"][1:] for n in RECORDED}}
+
+
+def run(master, ssp):
+    """The master's run of the system: arrays of the plant's state after each step."""
+    components, set_name, step, stop = read_system(ssp)
+    started = time.perf_counter()
+    result = globals()[f"run_{master}"](ssp, components, set_name, step, stop)
+    result["seconds"] = time.perf_counter() - started
+    return result
+
+
+def internal_reference(fmu, stop, step):
+    """The same task flown by the plant's own controller (mode 2), at the same step."""
+    sys.path.insert(0, str(pathlib.Path(__file__).parent))
+    from fmpy import simulate_fmu
+    from scenario import load
+    s = load("section_4_2")
+    args = s.fmpy_arguments(fmu) | {"stop_time": stop, "output_interval": step}
+    r = simulate_fmu(fmu, output=RECORDED, **args)
+    return {"time": r["time"][1:], **{n: r[n][1:] for n in RECORDED}}
+
+
+def write_results(result, master, out):
+    sys.path.insert(0, str(pathlib.Path(__file__).parent))
+    import matplotlib
+    matplotlib.use("Agg")
+    from simulate import plot_error, plot_tracking, plot_trajectory, DEG
+    out.mkdir(parents=True, exist_ok=True)
+    n = len(result["time"])
+    table = {"time": result["time"], **{k: result[k] for k in RECORDED},
+             "x_ref": np.full(n, 10.0), "y_ref": np.full(n, 5.0), "z_ref": np.full(n, 5.0)}
+    names = list(table)
+    np.savetxt(out / "trajectory.csv", np.column_stack([table[k] for k in names]), delimiter=",",
+               header=",".join(names), comments="", fmt="%.12g")
+    r = np.rec.fromarrays([table[k] for k in names], names=names)
+    plot_trajectory(r, out / "trajectory_3d.png", f"Closed loop through {master}", (10.0, 5.0, 5.0))
+    plot_tracking(r, out / "position.png", f"Closed loop through {master}: position", [
+        ("x", "x_ref", 1, "x", "m"), ("y", "y_ref", 1, "y", "m"), ("z", "z_ref", 1, "z", "m"),
+        ("roll", None, DEG, "roll", "deg"), ("pitch", None, DEG, "pitch", "deg")])
+    plot_error(r, out / "tracking_error.png", f"Closed loop through {master}: tracking error")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--master", choices=MASTERS, default="libcosim")
+    parser.add_argument("--ssp", default="systems/closed_loop.ssp")
+    parser.add_argument("--out", default="results")
+    args = parser.parse_args()
+    result = run(args.master, args.ssp)
+    out = pathlib.Path(args.out) / f"{pathlib.Path(args.ssp).stem}_{args.master}"
+    write_results(result, args.master, out)
+    i = np.argmin(np.abs(result["time"] - 20.0))
+    d = np.sqrt((result["x"][i] - 10) ** 2 + (result["y"][i] - 5) ** 2 + (result["z"][i] - 5) ** 2)
+    print(f"{args.ssp} through {args.master}: {result['time'][-1]:.3f} s simulated in {result['seconds']:.2f} s; "
+          f"{d:.4f} m from the set point at 20 s; wrote {out}/")
+
+
+if __name__ == "__main__":
+    main()

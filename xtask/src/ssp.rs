@@ -1,0 +1,293 @@
+//! The coupled systems as SSP 1.0 files (`SystemStructure.ssd` plus
+//! `resources/*.fmu`), generated from the three FMUs' variable tables, never
+//! written by hand: `systems/closed_loop.ssp` (the paper's section 4.2 task,
+//! no wind) and `systems/closed_loop_windy.ssp` (the Typhoon-like preset in
+//! a 5 m/s wind with moderate turbulence).
+//!
+//! Each system holds the plant (the hexacopter in control mode 0), the
+//! controller and the wind field. The plant's state feeds the controller, the
+//! controller's rotor commands the plant, the wind the plant's wind inputs,
+//! and the plant's position the wind's. The file keeps to what fmpy,
+//! libcosim, ecos and fmu-manipulation-toolbox all read: one flat system,
+//! connections between components only, every component with its source and
+//! typed connectors (only the connected ones: fmpy sets every declared input
+//! at every step), one named parameter set inline in each component's own
+//! ParameterBindings (libcosim ignores one at system level), no linear
+//! transformations, and a fixed step of 1 ms in the Open Simulation
+//! Platform's `FixedStepAlgorithm` annotation.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use hexacopter_core::fmus::controller::Controller;
+use hexacopter_core::fmus::wind::WindField;
+use hexacopter_core::simulator::Simulator;
+use hexacopter_core::variables::{Access, FmuModel};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+use crate::root;
+
+/// The communication step of the systems (s).
+pub const STEP: f64 = 1e-3;
+/// Their stop time (s).
+const STOP: f64 = 30.0;
+
+/// One component of a system: its name, FMU and parameter values.
+struct Component {
+    name: &'static str,
+    identifier: &'static str,
+    /// (variable, value) with the variable's FMI type.
+    parameters: Vec<(String, Value)>,
+    inputs: Vec<&'static str>,
+    outputs: Vec<&'static str>,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Value {
+    Real(f64),
+    Integer(i64),
+    Boolean(bool),
+}
+
+/// The plant state the controller reads.
+const STATE: [&str; 12] = [
+    "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "p", "q", "r",
+];
+const COMMANDS: [&str; 6] = [
+    "motor_speed_cmd[1]",
+    "motor_speed_cmd[2]",
+    "motor_speed_cmd[3]",
+    "motor_speed_cmd[4]",
+    "motor_speed_cmd[5]",
+    "motor_speed_cmd[6]",
+];
+const WIND: [&str; 3] = ["wind_x", "wind_y", "wind_z"];
+const POSITION: [&str; 3] = ["x", "y", "z"];
+
+/// The value of `name` in model `M`'s table, typed as its variable is, or
+/// None if `M` has no such variable.
+fn typed<M: FmuModel>(name: &str, value: &toml::Value) -> Option<Value> {
+    let v = M::variables().into_iter().find(|v| v.name == name)?;
+    Some(match v.access {
+        Access::Real { .. } => Value::Real(value.as_float().or(value.as_integer().map(|i| i as f64))?),
+        Access::Integer { .. } => Value::Integer(value.as_integer()?),
+        Access::Boolean { .. } => Value::Boolean(value.as_bool()?),
+    })
+}
+
+/// The parameters of `values` that model `M` has, typed.
+fn parameters_of<M: FmuModel>(values: &[(&str, toml::Value)]) -> Vec<(String, Value)> {
+    values
+        .iter()
+        .filter_map(|(name, value)| typed::<M>(name, value).map(|t| (name.to_string(), t)))
+        .collect()
+}
+
+fn airframe(name: &str) -> Result<Vec<(String, toml::Value)>, String> {
+    let path = root().join("airframes").join(format!("{name}.toml"));
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let table: toml::Table = text.parse().map_err(|e| format!("{}: {e}", path.display()))?;
+    let parameters = table
+        .get("parameters")
+        .and_then(toml::Value::as_table)
+        .ok_or_else(|| format!("{}: no [parameters]", path.display()))?;
+    Ok(parameters.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
+}
+
+/// The three components for an airframe preset and a wind.
+fn components(preset: &str, wind: &[(&str, toml::Value)]) -> Result<Vec<Component>, String> {
+    let preset = airframe(preset)?;
+    let preset: Vec<(&str, toml::Value)> = preset.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
+    let plant_values: Vec<(&str, toml::Value)> = [("control_mode", toml::Value::Integer(0))]
+        .into_iter()
+        .chain(preset.iter().cloned())
+        .collect();
+    // The paper's section 4.2 set points, bound as the controller's inputs' start values.
+    let controller_values: Vec<(&str, toml::Value)> = [
+        ("control_mode", toml::Value::Integer(2)),
+        ("x_ref", toml::Value::Float(10.0)),
+        ("y_ref", toml::Value::Float(5.0)),
+        ("z_ref", toml::Value::Float(5.0)),
+        ("yaw_ref", toml::Value::Float(0.0)),
+    ]
+    .into_iter()
+    .chain(preset.iter().cloned())
+    .collect();
+    Ok(vec![
+        Component {
+            name: "plant",
+            identifier: Simulator::INFO.model_identifier,
+            parameters: parameters_of::<Simulator>(&plant_values),
+            inputs: COMMANDS.iter().chain(&WIND).copied().collect(),
+            outputs: STATE.to_vec(),
+        },
+        Component {
+            name: "controller",
+            identifier: Controller::INFO.model_identifier,
+            parameters: parameters_of::<Controller>(&controller_values),
+            inputs: STATE.to_vec(),
+            outputs: COMMANDS.to_vec(),
+        },
+        Component {
+            name: "wind",
+            identifier: WindField::INFO.model_identifier,
+            parameters: parameters_of::<WindField>(wind),
+            inputs: POSITION.to_vec(),
+            outputs: WIND.to_vec(),
+        },
+    ])
+}
+
+/// (start element, start connector, end element, end connector).
+fn connections() -> Vec<(&'static str, &'static str, &'static str, &'static str)> {
+    let mut c: Vec<_> = STATE.iter().map(|&s| ("plant", s, "controller", s)).collect();
+    c.extend(COMMANDS.iter().map(|&m| ("controller", m, "plant", m)));
+    c.extend(WIND.iter().map(|&w| ("wind", w, "plant", w)));
+    c.extend(POSITION.iter().map(|&p| ("plant", p, "wind", p)));
+    c
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// `SystemStructure.ssd` of the system `name` with `components`.
+fn ssd(name: &str, description: &str, parameter_set: &str, components: &[Component]) -> String {
+    let mut x = String::new();
+    x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    x.push_str(&format!(
+        "<ssd:SystemStructureDescription version=\"1.0\" name=\"{name}\" \
+         generationTool=\"hexacopter xtask {}\"\n    \
+         xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\"\n    \
+         xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\"\n    \
+         xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\"\n    \
+         xmlns:osp=\"http://opensimulationplatform.com/SSP/OSPAnnotations\">\n",
+        env!("CARGO_PKG_VERSION")
+    ));
+    x.push_str(&format!(
+        "  <ssd:System name=\"{name}\" description=\"{}\">\n    <ssd:Elements>\n",
+        escape(description)
+    ));
+    for c in components {
+        x.push_str(&format!(
+            "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}.fmu\">\n        <ssd:Connectors>\n",
+            c.name, c.identifier
+        ));
+        for (kind, names) in [("input", &c.inputs), ("output", &c.outputs)] {
+            for n in names.iter() {
+                x.push_str(&format!(
+                    "          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:Real/></ssd:Connector>\n",
+                    escape(n)
+                ));
+            }
+        }
+        x.push_str("        </ssd:Connectors>\n        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n");
+        x.push_str(&format!(
+            "              <ssv:ParameterSet version=\"1.0\" name=\"{parameter_set}\">\n                <ssv:Parameters>\n"
+        ));
+        for (n, v) in &c.parameters {
+            let value = match v {
+                Value::Real(r) => format!("<ssv:Real value=\"{r:?}\"/>"),
+                Value::Integer(i) => format!("<ssv:Integer value=\"{i}\"/>"),
+                Value::Boolean(b) => format!("<ssv:Boolean value=\"{b}\"/>"),
+            };
+            x.push_str(&format!(
+                "                  <ssv:Parameter name=\"{}\">{value}</ssv:Parameter>\n",
+                escape(n)
+            ));
+        }
+        x.push_str("                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n      </ssd:Component>\n");
+    }
+    x.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
+    for (se, sc, ee, ec) in connections() {
+        x.push_str(&format!(
+            "      <ssd:Connection startElement=\"{se}\" startConnector=\"{}\" endElement=\"{ee}\" endConnector=\"{}\"/>\n",
+            escape(sc),
+            escape(ec)
+        ));
+    }
+    x.push_str("    </ssd:Connections>\n  </ssd:System>\n");
+    x.push_str(&format!(
+        "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{STOP:?}\">\n    <ssd:Annotations>\n      \
+         <ssc:Annotation type=\"com.opensimulationplatform\">\n        <osp:Algorithm>\n          \
+         <osp:FixedStepAlgorithm baseStepSize=\"{STEP:?}\"/>\n        </osp:Algorithm>\n      </ssc:Annotation>\n    \
+         </ssd:Annotations>\n  </ssd:DefaultExperiment>\n"
+    ));
+    x.push_str("</ssd:SystemStructureDescription>\n");
+    x
+}
+
+/// Writes `systems/<name>.ssp` with the FMUs of `fmu_dir` and returns its path.
+fn write_ssp(
+    name: &str,
+    ssd_text: &str,
+    fmu_dir: &Path,
+    components: &[Component],
+) -> Result<PathBuf, String> {
+    let dir = root().join("systems");
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let path = dir.join(format!("{name}.ssp"));
+    let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut zip = ZipWriter::new(file);
+    let options = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .last_modified_time(DateTime::default())
+        .unix_permissions(0o644);
+    zip.start_file("SystemStructure.ssd", options)
+        .map_err(|e| e.to_string())?;
+    zip.write_all(ssd_text.as_bytes()).map_err(|e| e.to_string())?;
+    // One resource per FMU (each appears once in these systems).
+    for c in components {
+        let fmu = fmu_dir.join(format!("{}.fmu", c.identifier));
+        let bytes = std::fs::read(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+        zip.start_file(format!("resources/{}.fmu", c.identifier), options)
+            .map_err(|e| e.to_string())?;
+        zip.write_all(&bytes).map_err(|e| e.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    Ok(path)
+}
+
+/// Generates both systems from the FMUs in `fmu_dir`; returns their paths.
+pub fn generate(fmu_dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let calm = components("paper", &[("mean_wind_speed", toml::Value::Float(0.0))])?;
+    let windy = components(
+        "typhoon_h480",
+        &[
+            ("mean_wind_speed", toml::Value::Float(5.0)),
+            ("mean_wind_direction", toml::Value::Float(2.0)),
+            // MIL-F-8785C's moderate turbulence: 30 knots at 20 ft.
+            ("turbulence_w20", toml::Value::Float(15.4)),
+            ("seed", toml::Value::Integer(7)),
+        ],
+    )?;
+    Ok(vec![
+        write_ssp(
+            "closed_loop",
+            &ssd(
+                "closed_loop",
+                "The hexacopter (control mode 0), its controller FMU and a calm wind: the paper's section 4.2 task",
+                "section_4_2",
+                &calm,
+            ),
+            fmu_dir,
+            &calm,
+        )?,
+        write_ssp(
+            "closed_loop_windy",
+            &ssd(
+                "closed_loop_windy",
+                "The Typhoon-like hexacopter, its controller FMU and a 5 m/s wind with moderate Dryden turbulence: \
+                 the section 4.2 task",
+                "section_4_2_windy",
+                &windy,
+            ),
+            fmu_dir,
+            &windy,
+        )?,
+    ])
+}
