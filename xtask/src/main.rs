@@ -1,7 +1,11 @@
 //! Project automation, run as `cargo xtask <command>`:
-//! - `fmu`: build the release library and package `target/fmu/Hexacopter.fmu`
-//! - `simulate [scenario]`: build the FMU and run a paper scenario through fmpy
-//! - `test`: every test (Rust, then the FMU through fmpy, libcosimpy and C)
+//! - `fmu`: build and package the three FMUs into `target/fmu/` and the
+//!   coupled systems into `systems/`
+//! - `simulate [scenario] [--airframe NAME]`: a scenario through fmpy;
+//!   `simulate closed_loop [--master NAME]`: the coupled system through a master
+//! - `sweep studies/NAME.toml`: a Monte Carlo study on Dask
+//! - `test`: every test (Rust, then the FMUs through fmpy, libcosimpy, ecos,
+//!   fmu-manipulation-toolbox, Dask, C and valgrind)
 //! - `bench [--baseline LIB XML]`: the benchmarks and the C baseline
 
 #![forbid(unsafe_code)]
@@ -25,9 +29,10 @@ fn main() -> ExitCode {
             }
         }),
         Some("simulate") => simulate(&args[1..]),
+        Some("sweep") => sweep(&args[1..]),
         Some("test") => test(),
         Some("bench") => bench(&args[1..]),
-        _ => Err("usage: cargo xtask fmu | simulate [scenario] [--airframe NAME] | simulate closed_loop [--master NAME] | test | bench [--baseline LIB XML]".to_string()),
+        _ => Err("usage: cargo xtask fmu | simulate [scenario] [--airframe NAME] | simulate closed_loop [--master NAME] | sweep STUDY | test | bench [--baseline LIB XML]".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -92,6 +97,24 @@ fn simulate(args: &[String]) -> Result<(), String> {
         .arg(&fmu)
         .arg("--out")
         .arg(root().join("results")))
+}
+
+/// `sweep studies/NAME.toml [--scheduler tcp://HOST:8786] [...]`: a Monte
+/// Carlo study on Dask (scripts/study.py), on a local cluster unless a
+/// scheduler is named.
+fn sweep(args: &[String]) -> Result<(), String> {
+    let fmu = fmu::build()?;
+    let python = python::venv()?;
+    if args.is_empty() {
+        return Err(
+            "usage: cargo xtask sweep studies/NAME.toml [--scheduler tcp://HOST:8786] [--runs N]".into(),
+        );
+    }
+    run(Command::new(python)
+        .arg("scripts/study.py")
+        .args(args)
+        .arg("--fmu")
+        .arg(&fmu))
 }
 
 fn test() -> Result<(), String> {

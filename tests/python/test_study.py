@@ -1,0 +1,146 @@
+"""Monte Carlo studies on Dask (scripts/study.py): the same table whatever
+the number of workers, nothing lost when a worker dies, failed flights
+recorded, an interrupted study resumed without redoing its runs."""
+
+import os
+import signal
+import sys
+import threading
+import time
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+from dask.distributed import Client, LocalCluster
+
+from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "scripts"))
+import study as st  # noqa: E402
+
+# A short version of studies/rotor_loss_dispersion.toml: the same kinds of
+# draws, 16 s of flight with the loss between 10 and 12 s.
+SHORT = """
+name = "short"
+title = "Short rotor-loss study"
+scenario = "rotor_loss"
+airframe = "typhoon_h480"
+runs = {runs}
+seed = 11
+batch = {batch}
+stop_time = 16.0
+communication_step = 0.01
+[samples.mass_scale]
+kind = "scale"
+parameters = ["mass"]
+distribution = "uniform"
+low = {mass_low}
+high = 1.1
+[samples.wind_speed]
+kind = "wind_speed"
+distribution = "uniform"
+low = 0.0
+high = 8.0
+[samples.wind_direction]
+kind = "wind_direction"
+distribution = "uniform"
+low = 0.0
+high = 6.283185307179586
+[samples.lost_rotor]
+kind = "lost_rotor"
+distribution = "choice"
+values = [1, 2, 3, 4, 5, 6]
+[samples.loss_time]
+kind = "loss_time"
+distribution = "uniform"
+low = 10.0
+high = 12.0
+"""
+
+
+def short_study(tmp_path, runs=12, batch=3, mass_low=0.9):
+    path = tmp_path / "short.toml"
+    path.write_text(SHORT.format(runs=runs, batch=batch, mass_low=mass_low))
+    return path
+
+
+def test_each_flight_draws_from_its_own_seed(tmp_path):
+    study = st.load_study(short_study(tmp_path))
+    assert st.draw(study, 5) == st.draw(study, 5)
+    assert st.draw(study, 5) != st.draw(study, 6)
+
+
+def test_the_table_does_not_depend_on_the_number_of_workers(tmp_path, fmu_path):
+    path = short_study(tmp_path)
+    one, _ = st.run_study(path, fmu_path, out=tmp_path / "one", workers=1)
+    two, timing = st.run_study(path, fmu_path, out=tmp_path / "two", workers=2)
+    assert timing["workers"] == 2
+    assert one.equals(two)
+    assert one.column("run").to_pylist() == list(range(12))
+    assert set(one.column("status").to_pylist()) == {"ok"}
+    for name in ["histograms.png", "metrics_vs_samples.png", "success_rate.png", "results.parquet"]:
+        assert (tmp_path / "two" / name).stat().st_size > 1000, name
+
+
+def test_a_worker_killed_mid_study_loses_no_run(tmp_path, fmu_path):
+    """A process-based cluster of two workers; once the first batch is in,
+    one worker's process is killed: Dask runs its batches elsewhere, and the
+    table holds every run exactly once, the same as an undisturbed study."""
+    path = short_study(tmp_path, runs=16, batch=2)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True) as cluster:
+        with Client(cluster) as client:
+            pids = list(client.run(os.getpid).values())
+        parts = tmp_path / "killed" / "parts"
+
+        def kill_after_first_batch():
+            while not (parts.exists() and any(parts.glob("*.parquet"))):
+                time.sleep(0.05)
+            os.kill(pids[0], signal.SIGKILL)
+
+        killer = threading.Thread(target=kill_after_first_batch)
+        killer.start()
+        table, _ = st.run_study(path, fmu_path, out=tmp_path / "killed", cluster=cluster)
+        killer.join()
+    runs = table.column("run").to_pylist()
+    assert sorted(runs) == list(range(16)) and len(set(runs)) == 16
+    calm, _ = st.run_study(path, fmu_path, out=tmp_path / "calm", workers=1)
+    assert table.equals(calm)
+
+
+def test_a_failing_flight_is_a_row_not_a_failed_study(tmp_path, fmu_path):
+    """Masses drawn down to -0.5 of nominal: the FMU refuses a negative mass;
+    those flights are recorded as failed with the FMU's reason."""
+    path = short_study(tmp_path, runs=8, batch=4, mass_low=-0.5)
+    table, _ = st.run_study(path, fmu_path, out=tmp_path / "failing", workers=1)
+    rows = table.to_pylist()
+    assert len(rows) == 8
+    failed = [r for r in rows if r["status"] == "failed"]
+    assert failed and len(failed) < 8
+    for r in failed:
+        assert r["mass_scale"] <= 0.0
+        assert "mass" in r["message"] and not r["success"]
+    assert all(r["mass_scale"] > 0.0 for r in rows if r["status"] == "ok")
+
+
+def test_an_interrupted_study_resumes_without_redoing_its_runs(tmp_path, fmu_path):
+    path = short_study(tmp_path, runs=12, batch=3)
+    out = tmp_path / "resumed"
+    partial, first = st.run_study(path, fmu_path, out=out, workers=1, max_batches=2)
+    assert partial is None and first["flights"] == 6
+    written = {p.name: p.stat().st_mtime_ns for p in (out / "parts").glob("*.parquet")}
+    table, second = st.run_study(path, fmu_path, out=out, workers=1)
+    assert second["flights"] == 6, "only the batches not yet written run again"
+    assert {p.name: p.stat().st_mtime_ns for p in (out / "parts").glob("*.parquet") if p.name in written} == written
+    fresh, _ = st.run_study(path, fmu_path, out=tmp_path / "fresh", workers=1)
+    assert table.equals(fresh)
+    assert pq.read_table(out / "results.parquet").equals(table)
+
+
+def test_the_shipped_study_loads_and_draws():
+    study = st.load_study(ROOT / "studies" / "rotor_loss_dispersion.toml")
+    values = [st.draw(study, i) for i in range(200)]
+    assert study.airframe == "typhoon_h480" and study.runs >= 1000
+    assert {v["lost_rotor"] for v in values} == {1, 2, 3, 4, 5, 6}
+    assert all(10.0 <= v["loss_time"] <= 20.0 and 0.0 <= v["wind_speed"] <= 8.0 for v in values)
+    assert 0.9 <= min(v["mass_scale"] for v in values) and max(v["mass_scale"] for v in values) <= 1.1
+    assert np.isclose(np.mean([v["wind_speed"] for v in values]), 4.0, atol=0.6)
