@@ -12,7 +12,7 @@ from fmpy import simulate_fmu
 from conftest import ROOT
 
 sys.path.insert(0, str(ROOT / "scripts"))
-from scenario import load  # noqa: E402
+from scenario import airframe, load  # noqa: E402
 
 TARGET = np.array([10.0, 5.0, 5.0])
 OUTPUTS = ["x", "y", "z", "yaw", "r"]
@@ -94,3 +94,48 @@ def test_the_typhoon_preset_holds_in_a_steady_wind(fmu_path, direction):
     d = distance(r)
     print(f"typhoon, 5 m/s wind toward {direction} deg: max {d[r['time'] >= 20].max():.4f} m from 20 s")
     assert d[r["time"] >= 20].max() <= 0.1
+
+
+def test_a_rollback_through_the_fmu_state_replays_the_imu_noise(fmu_path):
+    """The Typhoon-like preset (IMU noise on, 250 Hz): fmi2GetFMUstate at
+    1 s, 1 s more, fmi2SetFMUstate, the same second again: the noisy IMU
+    readings repeat bit for bit (the generator's state is in the FMU state)."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    import tempfile
+    md = read_model_description(fmu_path)
+    directory = tempfile.mkdtemp()
+    extract(fmu_path, directory)
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=directory, modelIdentifier=md.coSimulation.modelIdentifier,
+                    instanceName="rollback")
+    vr = {v.name: v for v in md.modelVariables}
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    for name, value in (airframe("typhoon_h480") | {"control_mode": 2, "z0": 0.0}).items():
+        v = vr[name]
+        (fmu.setInteger if v.type == "Integer" else fmu.setReal)([v.valueReference], [value])
+    fmu.setReal([vr["z_ref"].valueReference], [3.0])
+    fmu.exitInitializationMode()
+    imu = [vr[n].valueReference for n in ["accel_x", "accel_y", "accel_z", "gyro_x", "gyro_y", "gyro_z"]]
+    t = 0.0
+    for _ in range(100):
+        fmu.doStep(t, 0.01)
+        t += 0.01
+    saved = fmu.getFMUstate()
+
+    def second(t):
+        readings = []
+        for k in range(100):
+            fmu.doStep(t + k * 0.01, 0.01)
+            readings.append(fmu.getReal(imu))
+        return np.array(readings)
+
+    first = second(t)
+    fmu.setFMUstate(saved)
+    again = second(t)
+    np.testing.assert_array_equal(first, again)
+    assert np.std(first[:, 2]) > 0.01, "the noise is on"
+    fmu.freeFMUstate(saved)
+    fmu.terminate()
+    fmu.freeInstance()
