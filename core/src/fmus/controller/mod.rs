@@ -12,7 +12,7 @@ use crate::control::{CascadedPid, ControlMode, ControlOutput, Gains, Measurement
 use crate::fmi2::fmu_state::SerializableModel;
 use crate::model::{Allocation, EulerAngles, ParamError, HEXA_X, ROTOR_COUNT};
 use crate::simulator::{Parameters, SimError, MAX_WORK_PER_STEP};
-use crate::variables::{flag, Capability, DefaultExperiment, FmuInfo, Interfaces};
+use crate::variables::{DefaultExperiment, FmuInfo, Interfaces};
 
 pub use table::MODEL_IDENTIFIER;
 
@@ -23,77 +23,13 @@ pub const INFO: FmuInfo = FmuInfo {
     description: "The hexacopter's cascaded PID controller (Le & Nam 2015, section 4) with its fault-aware \
                   rotor allocation: measured state and set points in, rotor speed commands out",
     interfaces: Interfaces::CoSimulation,
-    capabilities: CAPABILITIES,
+    capabilities: crate::fmus::SAMPLED_CO_SIMULATION,
     default_experiment: DefaultExperiment {
         start: 0.0,
         stop: 30.0,
         step: 0.001,
     },
 };
-
-/// The controller FMU's capability flags.
-pub const CAPABILITIES: &[Capability] = &[
-    flag(
-        "needsExecutionTool",
-        Interfaces::CoSimulation,
-        false,
-        "The shared library is the whole FMU.",
-    ),
-    flag(
-        "canBeInstantiatedOnlyOncePerProcess",
-        Interfaces::CoSimulation,
-        false,
-        "Instances share no global state.",
-    ),
-    flag(
-        "canNotUseMemoryManagementFunctions",
-        Interfaces::CoSimulation,
-        true,
-        "The importer's memory callbacks are never called.",
-    ),
-    flag(
-        "canGetAndSetFMUstate",
-        Interfaces::CoSimulation,
-        true,
-        "The whole instance (loops' memory, sample clock) is saved and restored bit for bit.",
-    ),
-    flag(
-        "canSerializeFMUstate",
-        Interfaces::CoSimulation,
-        true,
-        "A saved state serializes to the same self-checking byte format as the hexacopter's.",
-    ),
-    flag(
-        "providesDirectionalDerivative",
-        Interfaces::CoSimulation,
-        false,
-        "A sampled controller: its outputs change only at its samples.",
-    ),
-    flag(
-        "canHandleVariableCommunicationStepSize",
-        Interfaces::CoSimulation,
-        true,
-        "Any communication step: the samples fall on their own clock, not on the steps.",
-    ),
-    flag(
-        "canInterpolateInputs",
-        Interfaces::CoSimulation,
-        false,
-        "Inputs are held over a step (a sampled controller reads them at its instants).",
-    ),
-    Capability {
-        flag: "maxOutputDerivativeOrder",
-        interfaces: Interfaces::CoSimulation,
-        value: model_description::FlagValue::Count(0),
-        meaning: "The commands are piecewise constant: no output derivatives.",
-    },
-    flag(
-        "canRunAsynchronuously",
-        Interfaces::CoSimulation,
-        false,
-        "fmi2DoStep computes the whole step before it returns.",
-    ),
-];
 
 /// The measured vehicle state the controller reads (inputs named as the
 /// plant's outputs).

@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::fmi2::fmu_state::SerializableModel;
 use crate::simulator::{SampleClock, SimError, MAX_WORK_PER_STEP};
-use crate::variables::{flag, Capability, DefaultExperiment, FmuInfo, Interfaces};
+use crate::variables::{DefaultExperiment, FmuInfo, Interfaces};
 use dryden::Dryden;
 
 pub use table::MODEL_IDENTIFIER;
@@ -38,77 +38,13 @@ pub const INFO: FmuInfo = FmuInfo {
     description: "A wind field for the hexacopter: mean wind, (1 - cos) gust and Dryden turbulence after \
                   MIL-F-8785C (low altitude), seeded; earth frame, z up",
     interfaces: Interfaces::CoSimulation,
-    capabilities: CAPABILITIES,
+    capabilities: crate::fmus::SAMPLED_CO_SIMULATION,
     default_experiment: DefaultExperiment {
         start: 0.0,
         stop: 30.0,
         step: 0.01,
     },
 };
-
-/// The wind FMU's capability flags.
-pub const CAPABILITIES: &[Capability] = &[
-    flag(
-        "needsExecutionTool",
-        Interfaces::CoSimulation,
-        false,
-        "The shared library is the whole FMU.",
-    ),
-    flag(
-        "canBeInstantiatedOnlyOncePerProcess",
-        Interfaces::CoSimulation,
-        false,
-        "Instances share no global state.",
-    ),
-    flag(
-        "canNotUseMemoryManagementFunctions",
-        Interfaces::CoSimulation,
-        true,
-        "The importer's memory callbacks are never called.",
-    ),
-    flag(
-        "canGetAndSetFMUstate",
-        Interfaces::CoSimulation,
-        true,
-        "The turbulence filters and their noise generator are saved and restored bit for bit.",
-    ),
-    flag(
-        "canSerializeFMUstate",
-        Interfaces::CoSimulation,
-        true,
-        "A saved state serializes to the same self-checking byte format as the hexacopter's.",
-    ),
-    flag(
-        "providesDirectionalDerivative",
-        Interfaces::CoSimulation,
-        false,
-        "A stochastic source: no derivatives.",
-    ),
-    flag(
-        "canHandleVariableCommunicationStepSize",
-        Interfaces::CoSimulation,
-        true,
-        "Any communication step: the turbulence samples on its own clock.",
-    ),
-    flag(
-        "canInterpolateInputs",
-        Interfaces::CoSimulation,
-        false,
-        "The altitude input is held over a step.",
-    ),
-    Capability {
-        flag: "maxOutputDerivativeOrder",
-        interfaces: Interfaces::CoSimulation,
-        value: model_description::FlagValue::Count(0),
-        meaning: "No output derivatives.",
-    },
-    flag(
-        "canRunAsynchronuously",
-        Interfaces::CoSimulation,
-        false,
-        "fmi2DoStep computes the whole step before it returns.",
-    ),
-];
 
 /// The wind field's parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
