@@ -1,19 +1,28 @@
-"""The documents say what the built FMU declares: documentation/index.html and
-docs/interface.md show every capability flag and every variable of the
-packaged modelDescription.xml with the same values, both describe Model
-Exchange, and every link between the project's documents resolves."""
+"""The documents say what the built FMUs declare: for each of the three FMUs
+(Hexacopter, HexacopterController, Wind), its documentation/index.html and its
+page of docs/ (interface.md, controller.md, wind.md) show every capability
+flag, every variable and every output dependency of the packaged
+modelDescription.xml with the same values; the hexacopter's describe Model
+Exchange; and every link between the project's documents resolves."""
 
 import html.parser
 import pathlib
 import re
 import subprocess
 import xml.etree.ElementTree as ET
+import zipfile
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 INTERFACE_MD = ROOT / "docs" / "interface.md"
 INTERFACES = {"ModelExchange": 1, "CoSimulation": 2}  # element -> column of the capability tables
+# Each FMU (its file in the directory of --fmu), its page of docs/, and the interfaces it offers.
+FMUS = {
+    "Hexacopter": (INTERFACE_MD, ["ModelExchange", "CoSimulation"]),
+    "HexacopterController": (ROOT / "docs" / "controller.md", ["CoSimulation"]),
+    "Wind": (ROOT / "docs" / "wind.md", ["CoSimulation"]),
+}
 
 
 class Tables(html.parser.HTMLParser):
@@ -53,6 +62,18 @@ def xml_root(unzipped):
 
 
 @pytest.fixture(scope="module")
+def built(fmu_path):
+    """Each FMU's modelDescription.xml root and documentation/index.html, by name."""
+    out = {}
+    for name in FMUS:
+        path = pathlib.Path(fmu_path).parent / f"{name}.fmu"
+        assert path.exists(), f"{path} missing: run `cargo xtask fmu`"
+        with zipfile.ZipFile(path) as z:
+            out[name] = (ET.fromstring(z.read("modelDescription.xml")), z.read("documentation/index.html").decode())
+    return out
+
+
+@pytest.fixture(scope="module")
 def html_tables(unzipped):
     return Tables(pathlib.Path(unzipped, "documentation/index.html").read_text())
 
@@ -71,25 +92,71 @@ def markdown_rows(text):
     return rows
 
 
-def declared_flags(xml_root):
+def generated_block(text, name):
+    """The lines between the markers of the generated block `name`."""
+    begin, end = f"<!-- BEGIN GENERATED {name} -->", f"<!-- END GENERATED {name} -->"
+    assert begin in text and end in text, f"no generated block {name}"
+    return text.split(begin, 1)[1].split(end, 1)[0]
+
+
+def declared_flags(xml_root, interfaces=tuple(INTERFACES)):
+    """The flags of each interface the FMU offers; the others must be absent."""
     for element, column in INTERFACES.items():
         node = xml_root.find(element)
+        if element not in interfaces:
+            assert node is None, f"{element} is not offered"
+            continue
         assert node is not None, f"{element} is declared"
         flags = {k: v for k, v in node.attrib.items() if k != "modelIdentifier"}
         assert flags, element
         yield element, column, flags
 
 
-def check_capability_rows(rows, xml_root, where):
+def check_capability_rows(rows, xml_root, where, interfaces=tuple(INTERFACES)):
     by_flag = {row[0]: row for row in rows}
-    for element, column, flags in declared_flags(xml_root):
+    for element, column, flags in declared_flags(xml_root, interfaces):
         for flag, value in flags.items():
             assert flag in by_flag, f"{where} does not show {element} {flag}"
             assert by_flag[flag][column] == value, f"{where}: {element} {flag}"
+    # And nothing for an interface the FMU does not offer.
+    for element, column in INTERFACES.items():
+        if element not in interfaces:
+            assert all(row[column] == "n/a" for row in rows), f"{where}: {element} is not offered"
 
 
-def test_html_shows_every_capability_flag_with_its_value(xml_root, html_tables):
-    check_capability_rows(html_tables.tables["capabilities"], xml_root, "documentation/index.html")
+def declared_dependencies(xml_root):
+    """{output: (inputs, states)} from ModelStructure/Outputs, by name."""
+    variables = xml_root.find("ModelVariables").findall("ScalarVariable")
+    name = lambda index: variables[int(index) - 1].get("name")
+    states = {name(v.find("Real").get("derivative")) for v in variables
+              if v.find("Real") is not None and v.find("Real").get("derivative")}
+    out = {}
+    for u in xml_root.find("ModelStructure/Outputs").findall("Unknown"):
+        assert u.get("dependencies") is not None, f"{name(u.get('index'))} declares its dependencies"
+        known = {name(i) for i in u.get("dependencies").split()}
+        out[name(u.get("index"))] = (known - states, known & states)
+    return out, states
+
+
+def check_dependency_rows(rows, xml_root, where):
+    """Rows of (outputs, inputs, states) cells, each a list of names or
+    "none" / "all N", against the model description."""
+    declared, states = declared_dependencies(xml_root)
+    shown = {}
+    for outputs, inputs, on_states in rows:
+        for output in outputs:
+            assert output not in shown, f"{where} lists {output} twice"
+            all_states = on_states == [f"all {len(states)}"]
+            shown[output] = (set() if inputs == ["none"] else set(inputs),
+                             states if all_states else set() if on_states == ["none"] else set(on_states))
+    assert shown == declared, where
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_html_shows_every_capability_flag_with_its_value(built, fmu):
+    xml, html_text = built[fmu]
+    check_capability_rows(Tables(html_text).tables["capabilities"], xml, f"{fmu}.fmu documentation/index.html",
+                          FMUS[fmu][1])
 
 
 def test_html_describes_model_exchange(xml_root, html_tables, index_html):
@@ -104,24 +171,74 @@ def test_html_describes_model_exchange(xml_root, html_tables, index_html):
     assert f"numberOfEventIndicators = {xml_root.get('numberOfEventIndicators')}" in index_html
 
 
-def test_interface_md_shows_every_capability_flag_with_its_value(xml_root):
-    rows = [row for row in markdown_rows(INTERFACE_MD.read_text()) if len(row) == 4]
-    check_capability_rows(rows, xml_root, "docs/interface.md")
+@pytest.mark.parametrize("fmu", FMUS)
+def test_docs_page_shows_every_capability_flag_with_its_value(built, fmu):
+    page, interfaces = FMUS[fmu]
+    rows = markdown_rows(generated_block(page.read_text(), "capabilities"))[1:]  # below the header
+    check_capability_rows(rows, built[fmu][0], f"docs/{page.name}", interfaces)
 
 
-def test_interface_md_lists_every_variable_as_the_fmu_declares_it(xml_root):
+@pytest.mark.parametrize("fmu", FMUS)
+def test_docs_page_lists_every_variable_as_the_fmu_declares_it(built, fmu):
     """Name, causality, variability, type, value reference, unit, display unit,
     start and description, all as modelDescription.xml writes them."""
-    rows = {row[0]: row for row in markdown_rows(INTERFACE_MD.read_text()) if len(row) == 10}
-    for v in xml_root.find("ModelVariables").findall("ScalarVariable"):
+    page = FMUS[fmu][0]
+    rows = {row[0]: row for row in markdown_rows(page.read_text()) if len(row) == 10}
+    for v in built[fmu][0].find("ModelVariables").findall("ScalarVariable"):
         name = v.get("name")
-        assert name in rows, f"docs/interface.md does not list {name}"
+        assert name in rows, f"docs/{page.name} does not list {name}"
         kind = v[0]
         expected = [name, v.get("causality", "local"), v.get("variability", "continuous"), kind.tag,
                     v.get("valueReference"), kind.get("unit", ""), kind.get("displayUnit", ""),
                     kind.get("start", "")]
         assert rows[name][:8] == expected, name
         assert rows[name][9] == v.get("description"), name
+
+
+def markdown_names(cell):
+    """The `code` names of a Markdown cell, or its text ("none", "all 19")."""
+    return re.findall(r"`([^`]+)`", cell) or [cell.strip()]
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_docs_page_shows_the_output_dependencies(built, fmu):
+    """The dependency table says, for every output, the inputs and states of
+    its ModelStructure/Outputs entry; the hexacopter's state outputs feed
+    through no input."""
+    page = FMUS[fmu][0]
+    lines = [line for line in generated_block(page.read_text(), "dependencies").splitlines()
+             if line.startswith("| ") and not line.startswith("| ---")][1:]
+    rows = [[markdown_names(c) for c in line.strip()[1:-1].split(" | ")] for line in lines]
+    check_dependency_rows(rows, built[fmu][0], f"docs/{page.name}")
+    declared, _ = declared_dependencies(built[fmu][0])
+    if fmu == "Hexacopter":
+        for state in ["x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "p", "q", "r"]:
+            assert declared[state][0] == set(), f"{state} feeds through no input"
+    else:
+        assert all(inputs == set() for inputs, _ in declared.values()), f"{fmu}: no output feeds through"
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_html_shows_the_output_dependencies(built, fmu):
+    rows = [[cell.split(", ") for cell in row] for row in Tables(built[fmu][1]).tables["dependencies"]]
+    check_dependency_rows(rows, built[fmu][0], f"{fmu}.fmu documentation/index.html")
+
+
+@pytest.mark.parametrize("fmu", ["HexacopterController", "Wind"])
+def test_shared_variables_have_the_hexacopters_value_references(built, fmu):
+    """The page's table of variables shared with the hexacopter lists every
+    variable of the same name in both FMUs, with both value references."""
+    by_name = lambda root: {v.get("name"): v for v in root.find("ModelVariables").findall("ScalarVariable")}
+    here, plant = by_name(built[fmu][0]), by_name(built["Hexacopter"][0])
+    page = FMUS[fmu][0]
+    rows = markdown_rows(generated_block(page.read_text(), "shared"))[1:]
+    assert [row[0] for row in rows] == [n for n in here if n in plant], f"docs/{page.name}"
+    for name, kind, causality, vr, plant_causality, plant_vr in rows:
+        assert (kind, causality, vr) == (here[name][0].tag, here[name].get("causality"),
+                                         here[name].get("valueReference")), name
+        assert (plant_causality, plant_vr) == (plant[name].get("causality", "local"),
+                                               plant[name].get("valueReference")), name
+        assert vr == plant_vr, f"{name}: the same value reference in both FMUs"
 
 
 def github_anchor(heading):

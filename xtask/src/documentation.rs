@@ -1,12 +1,11 @@
-//! The FMU's `documentation/index.html` and the generated parts of
-//! `docs/interface.md`. Both are made from the model description the binary
-//! ships and from [`CAPABILITIES`], the list the model description's
-//! capability flags are built from, so neither can say something the FMU
-//! does not declare. The tests below fail when `docs/interface.md` is behind
-//! the code.
+//! Each FMU's `documentation/index.html` and the generated tables of its page
+//! in `docs/` (`interface.md` for the hexacopter, `controller.md`, `wind.md`).
+//! All are made by the same functions from the model description the binary
+//! ships and from the capability list its flags are built from
+//! (`FmuInfo::capabilities`), so none can say something the FMU does not
+//! declare. The tests below fail when a page of `docs/` is behind the code.
 
 use hexacopter_core::fmus::controller::Controller;
-use hexacopter_core::fmus::hexacopter::CAPABILITIES;
 use hexacopter_core::fmus::wind::WindField;
 use hexacopter_core::simulator::Simulator;
 use hexacopter_core::variables::model_description;
@@ -25,6 +24,8 @@ fn escape(text: &str) -> String {
 /// One table cell; names are shown as code.
 enum Cell {
     Code(String),
+    /// Several names, each as code, separated by commas.
+    Codes(Vec<String>),
     Text(String),
 }
 
@@ -51,6 +52,11 @@ impl Table {
                     .map(|cell| match cell {
                         Cell::Code(text) if text.is_empty() => String::new(),
                         Cell::Code(text) => format!("`{text}`"),
+                        Cell::Codes(names) => names
+                            .iter()
+                            .map(|n| format!("`{n}`"))
+                            .collect::<Vec<_>>()
+                            .join(", "),
                         Cell::Text(text) => text.replace('|', "\\|"),
                     })
                     .collect(),
@@ -71,6 +77,14 @@ impl Table {
                 out += &match cell {
                     Cell::Code(text) if text.is_empty() => "<td></td>".to_string(),
                     Cell::Code(text) => format!("<td><code>{}</code></td>", escape(text)),
+                    Cell::Codes(names) => format!(
+                        "<td>{}</td>",
+                        names
+                            .iter()
+                            .map(|n| format!("<code>{}</code>", escape(n)))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
                     Cell::Text(text) => format!("<td>{}</td>", escape(text)),
                 };
             }
@@ -84,7 +98,7 @@ impl Table {
 const NOT_A_FLAG: &str = "n/a";
 
 /// One row per flag name; a flag declared for both interfaces with different
-/// values would be two entries of [`CAPABILITIES`] and shows both values.
+/// values would be two entries of the capability list and shows both values.
 fn capability_table(capabilities: &[Capability]) -> Table {
     let mut names: Vec<&str> = Vec::new();
     for c in capabilities {
@@ -123,9 +137,10 @@ fn capability_table(capabilities: &[Capability]) -> Table {
 
 /// The continuous states in the order of the state vector (the order of
 /// `ModelStructure/Derivatives`), each with its derivative and nominal value.
-fn state_table(md: &FmiModelDescription) -> Table {
+fn state_table<M: FmuModel>(md: &FmiModelDescription) -> Table {
     let variables = &md.model_variables.variables;
-    let nominals = Simulator::default().nominals_of_continuous_states();
+    let mut nominals = vec![0.0; M::STATE_COUNT];
+    M::default().nominals(&mut nominals);
     let rows = md
         .model_structure
         .derivatives
@@ -149,6 +164,100 @@ fn state_table(md: &FmiModelDescription) -> Table {
     Table {
         id: "states",
         header: &["k", "state", "derivative", "unit", "nominal"],
+        rows,
+    }
+}
+
+/// Names, as cells: each as code, or "none".
+fn names_cell(names: Vec<String>) -> Cell {
+    if names.is_empty() {
+        Cell::Text("none".into())
+    } else {
+        Cell::Codes(names)
+    }
+}
+
+/// `ModelStructure/Outputs`: which inputs and continuous states each output
+/// depends on, the outputs with the same dependencies in one row, rows in
+/// the order of their first output.
+fn dependency_table(md: &FmiModelDescription) -> Table {
+    let variables = &md.model_variables.variables;
+    let name = |index: u32| variables[index as usize - 1].name.clone();
+    let states: Vec<String> = md
+        .model_structure
+        .derivatives
+        .iter()
+        .map(|unknown| match &variables[unknown.index as usize - 1].kind {
+            VariableType::Real(real) => name(real.derivative.expect("a derivative names its state")),
+            _ => unreachable!("derivatives are Real"),
+        })
+        .collect();
+    // (outputs, inputs, states) of each row.
+    let mut groups: Vec<(Vec<String>, Vec<String>, Vec<String>)> = Vec::new();
+    for unknown in &md.model_structure.outputs {
+        let known: Vec<String> = unknown.dependencies.iter().flatten().map(|&i| name(i)).collect();
+        let (on_states, on_inputs): (Vec<String>, Vec<String>) =
+            known.into_iter().partition(|n| states.contains(n));
+        match groups
+            .iter_mut()
+            .find(|(_, inputs, states)| *inputs == on_inputs && *states == on_states)
+        {
+            Some((outputs, _, _)) => outputs.push(name(unknown.index)),
+            None => groups.push((vec![name(unknown.index)], on_inputs, on_states)),
+        }
+    }
+    let rows = groups
+        .into_iter()
+        .map(|(outputs, inputs, on_states)| {
+            let states_cell = if !on_states.is_empty() && on_states == states {
+                Cell::Text(format!("all {}", states.len()))
+            } else {
+                names_cell(on_states)
+            };
+            vec![Cell::Codes(outputs), names_cell(inputs), states_cell]
+        })
+        .collect();
+    Table {
+        id: "dependencies",
+        header: &["outputs", "inputs they depend on directly", "continuous states"],
+        rows,
+    }
+}
+
+/// The variables of `md` that the hexacopter FMU has too, by name: how each
+/// is declared here and there.
+fn shared_table(md: &FmiModelDescription) -> Table {
+    let plant = model_description::<Simulator>();
+    let rows = md
+        .model_variables
+        .variables
+        .iter()
+        .filter_map(|v| {
+            let there = plant
+                .model_variables
+                .variables
+                .iter()
+                .find(|p| p.name == v.name)?;
+            Some(vec![
+                Cell::Code(v.name.clone()),
+                Cell::Text(attributes(v).0.into()),
+                Cell::Text(causality_name(v.causality).into()),
+                Cell::Text(v.value_reference.to_string()),
+                Cell::Text(causality_name(there.causality).into()),
+                Cell::Text(there.value_reference.to_string()),
+            ])
+        })
+        .collect();
+    Table {
+        id: "shared",
+        header: &[
+            "name",
+            "type",
+            "causality",
+            "VR",
+            "causality in Hexacopter.fmu",
+            "VR in Hexacopter.fmu",
+        ],
         rows,
     }
 }
@@ -273,32 +382,63 @@ fn variable_table(md: &FmiModelDescription, id: &'static str, causality: Option<
     }
 }
 
-/// The generated blocks of `docs/interface.md`, by the name in their markers.
+/// The generated blocks of model `M`'s page of `docs/`, by the name in their
+/// markers: its variables by causality, output dependencies, capability
+/// flags and log categories; the continuous states if it has any; and,
+/// beside the hexacopter, the variables it shares with the hexacopter.
 #[cfg(test)]
-pub fn interface_md_blocks() -> Vec<(&'static str, String)> {
-    let md = model_description::<Simulator>();
-    vec![
-        (
-            "inputs",
-            variable_table(&md, "inputs", Some(Causality::Input)).markdown(),
-        ),
-        (
-            "outputs",
-            variable_table(&md, "outputs", Some(Causality::Output)).markdown(),
-        ),
-        (
-            "parameters",
-            variable_table(&md, "parameters", Some(Causality::Parameter)).markdown(),
-        ),
-        (
-            "state-derivatives",
-            variable_table(&md, "locals", Some(Causality::Local)).markdown(),
-        ),
-        ("capabilities", capability_table(CAPABILITIES).markdown()),
-        ("states", state_table(&md).markdown()),
-        ("log-categories", log_category_table(&md).markdown()),
-    ]
+pub fn markdown_blocks<M: FmuModel>() -> Vec<(&'static str, String)> {
+    let md = model_description::<M>();
+    let variables = |id, causality| variable_table(&md, id, Some(causality)).markdown();
+    let mut blocks = vec![
+        ("inputs", variables("inputs", Causality::Input)),
+        ("outputs", variables("outputs", Causality::Output)),
+        ("parameters", variables("parameters", Causality::Parameter)),
+    ];
+    if md
+        .model_variables
+        .variables
+        .iter()
+        .any(|v| v.causality == Some(Causality::Local))
+    {
+        blocks.push(("locals", variables("locals", Causality::Local)));
+    }
+    blocks.push(("dependencies", dependency_table(&md).markdown()));
+    blocks.push(("capabilities", capability_table(M::INFO.capabilities).markdown()));
+    if !md.model_structure.derivatives.is_empty() {
+        blocks.push(("states", state_table::<M>(&md).markdown()));
+    }
+    blocks.push(("log-categories", log_category_table(&md).markdown()));
+    if M::INFO.model_identifier != Simulator::INFO.model_identifier {
+        blocks.push(("shared", shared_table(&md).markdown()));
+    }
+    blocks
 }
+
+/// A page of `docs/` and the generated blocks it holds.
+#[cfg(test)]
+pub struct Page {
+    /// Relative to the workspace root.
+    pub path: &'static str,
+    pub blocks: fn() -> Vec<(&'static str, String)>,
+}
+
+/// Every page of `docs/` with generated tables: one per FMU.
+#[cfg(test)]
+pub const PAGES: [Page; 3] = [
+    Page {
+        path: "docs/interface.md",
+        blocks: markdown_blocks::<Simulator>,
+    },
+    Page {
+        path: "docs/controller.md",
+        blocks: markdown_blocks::<Controller>,
+    },
+    Page {
+        path: "docs/wind.md",
+        blocks: markdown_blocks::<WindField>,
+    },
+];
 
 #[cfg(test)]
 fn begin_marker(name: &str) -> String {
@@ -398,6 +538,13 @@ touchdown sets the velocity and body rates to zero.</p>
 communication step.</p>
 "#;
 
+const DEPENDENCIES: &str = r#"
+<h2>Output dependencies</h2>
+<p>From <code>ModelStructure/Outputs</code>: the inputs each output depends on directly, at the same
+communication point, and the continuous states it depends on. An output that depends on no input can be
+fed back into any input without making an algebraic loop.</p>
+"#;
+
 const ERRORS: &str = r#"
 <p>Errors (unknown value references, non-finite values, writing outputs or fixed parameters after
 initialization, calls in the wrong state, invalid parameters) return fmi2Error, change nothing, and are
@@ -407,7 +554,7 @@ logged naming the function, the variable and the reason. A caught panic is fmi2F
 /// The HTML page.
 pub fn index_html() -> String {
     let md = model_description::<Simulator>();
-    let states = state_table(&md).html();
+    let states = state_table::<Simulator>(&md).html();
     let model_exchange = format!(
         "<h2>Model Exchange</h2>\n<p>{count} continuous states, in this order, with their derivatives and the \
          nominal values that <code>fmi2GetNominalsOfContinuousStates</code> returns:</p>\n{states}\
@@ -425,13 +572,14 @@ pub fn index_html() -> String {
          border-bottom:1px solid #ddd;text-align:left}}pre{{background:#f6f6f6;padding:1em}}</style></head>\n\
          <body>\n<h1>{name} FMU {version}</h1>\n<p>{description}</p>\n{MODEL}\n<h2>Capabilities</h2>\n\
          {capabilities}{ERRORS}\n{model_exchange}\n<h2>Log categories</h2>\n{categories}\n<h2>Variables</h2>\n\
-         {variables}<p>GUID {guid}</p>\n</body>\n</html>\n",
+         {variables}{DEPENDENCIES}{dependencies}<p>GUID {guid}</p>\n</body>\n</html>\n",
         name = escape(&md.model_name),
         version = escape(md.version.as_deref().unwrap_or("")),
         description = escape(md.description.as_deref().unwrap_or("")),
-        capabilities = capability_table(CAPABILITIES).html(),
+        capabilities = capability_table(Simulator::INFO.capabilities).html(),
         categories = log_category_table(&md).html(),
         variables = variable_table(&md, "variables", None).html(),
+        dependencies = dependency_table(&md).html(),
         guid = escape(&md.guid),
     )
 }
@@ -446,13 +594,18 @@ fn co_simulation_html<M: FmuModel>(about: &str) -> String {
          border-bottom:1px solid #ddd;text-align:left}}</style></head>\n\
          <body>\n<h1>{name} FMU {version}</h1>\n<p>{description}</p>\n{about}\n<h2>Capabilities</h2>\n\
          {capabilities}{ERRORS}\n<h2>Log categories</h2>\n{categories}\n<h2>Variables</h2>\n\
-         {variables}<p>GUID {guid}</p>\n</body>\n</html>\n",
+         {variables}{DEPENDENCIES}{dependencies}<h2>Shared with the Hexacopter FMU</h2>\n<p>The variables \
+         that the Hexacopter FMU has under the same name, with their causality and value reference there:</p>\n\
+         {shared}<p>GUID {guid}</p>\n\
+         </body>\n</html>\n",
         name = escape(&md.model_name),
         version = escape(md.version.as_deref().unwrap_or("")),
         description = escape(md.description.as_deref().unwrap_or("")),
         capabilities = capability_table(M::INFO.capabilities).html(),
         categories = log_category_table(&md).html(),
         variables = variable_table(&md, "variables", None).html(),
+        dependencies = dependency_table(&md).html(),
+        shared = shared_table(&md).html(),
         guid = escape(&md.guid),
     )
 }
@@ -467,7 +620,7 @@ pub fn controller_html() -> String {
          every control_period on its own clock, whatever the communication step, and holds its commands in \
          between. Its parameters are the Hexacopter FMU's, under the same names: the gains and limits, and \
          the airframe values its allocation needs (mass, g, arm_length, C_T, C_tau, motor_speed_max). See \
-         the project's docs/interface.md and docs/conventions.md.</p>",
+         the project's docs/controller.md.</p>",
     )
 }
 
@@ -480,7 +633,8 @@ pub fn wind_html() -> String {
          (the wind at 6 m: light 7.7, moderate 15.4, severe 23.2 m/s) and whose length scales follow the \
          vehicle's altitude, the input z. The filters take the mean wind speed (at least \
          turbulence_airspeed_min) as the speed at which the frozen turbulence passes a hovering vehicle. \
-         Seeded: the same seed gives the same wind, bit for bit, and the FMU state holds the generator.</p>",
+         Seeded: the same seed gives the same wind, bit for bit, and the FMU state holds the generator. See \
+         the project's docs/wind.md.</p>",
     )
 }
 
@@ -492,60 +646,76 @@ mod tests {
 
     const UPDATE: &str = "HEXACOPTER_UPDATE_DOCS";
 
-    fn interface_md_path() -> std::path::PathBuf {
-        crate::root().join("docs/interface.md")
+    fn read(page: &Page) -> String {
+        let path = crate::root().join(page.path);
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
     }
 
-    /// `docs/interface.md`'s generated blocks are what the code generates now.
-    /// With HEXACOPTER_UPDATE_DOCS=1 the file is rewritten instead.
+    /// The names in the `<!-- BEGIN GENERATED name -->` markers of `text`.
+    fn marker_names(text: &str) -> Vec<&str> {
+        text.lines()
+            .filter_map(|line| line.strip_prefix("<!-- BEGIN GENERATED ")?.strip_suffix(" -->"))
+            .collect()
+    }
+
+    /// Every page's generated blocks are what the code generates now, and it
+    /// has no block the code no longer generates. With
+    /// HEXACOPTER_UPDATE_DOCS=1 the pages are rewritten instead.
     #[test]
-    fn interface_md_is_up_to_date() {
-        let path = interface_md_path();
-        let text = std::fs::read_to_string(&path).expect("docs/interface.md exists");
-        let current = regenerate(&text, &interface_md_blocks()).expect("every block has its markers");
-        if current == text {
-            return;
+    fn generated_docs_are_up_to_date() {
+        let mut behind = Vec::new();
+        for page in &PAGES {
+            let text = read(page);
+            let blocks = (page.blocks)();
+            for name in marker_names(&text) {
+                assert!(
+                    blocks.iter().any(|(generated, _)| *generated == name),
+                    "{} has a block `{name}` that nothing generates",
+                    page.path
+                );
+            }
+            let current = regenerate(&text, &blocks).unwrap_or_else(|e| panic!("{}: {e}", page.path));
+            if current == text {
+                continue;
+            }
+            if std::env::var(UPDATE).as_deref() == Ok("1") {
+                let path = crate::root().join(page.path);
+                std::fs::write(&path, current).expect("the page is writable");
+                eprintln!("rewrote {}", path.display());
+            } else {
+                behind.push(page.path);
+            }
         }
-        if std::env::var(UPDATE).as_deref() == Ok("1") {
-            std::fs::write(&path, current).expect("docs/interface.md is writable");
-            eprintln!("rewrote {}", path.display());
-            return;
-        }
-        panic!(
-            "docs/interface.md is behind the variable table or the capability list: run \
-             `{UPDATE}=1 cargo test -p xtask interface_md` and commit the result"
+        assert!(
+            behind.is_empty(),
+            "{} behind the variable tables or the capability lists: run \
+             `{UPDATE}=1 cargo test -p xtask generated_docs` and commit the result",
+            behind.join(", ")
         );
     }
 
     /// Checked from the variable table itself, not from the generator: every
-    /// variable has a row with its causality, type and unit.
-    #[test]
-    fn interface_md_lists_every_variable_with_causality_and_unit() {
-        let text = std::fs::read_to_string(interface_md_path()).expect("docs/interface.md exists");
+    /// variable of `M` has one row in the variable tables of its page, with
+    /// its causality, type, unit and display unit.
+    fn page_lists_every_variable<M: FmuModel>(page: &Page) {
+        let text = read(page);
         // Only the variable tables: prose and other tables may name a variable too.
         let mut in_table = false;
         let mut lines = Vec::new();
         for line in text.lines() {
             if let Some(name) = line.strip_prefix("<!-- BEGIN GENERATED ") {
-                in_table = [
-                    "inputs -->",
-                    "outputs -->",
-                    "parameters -->",
-                    "state-derivatives -->",
-                ]
-                .contains(&name);
+                in_table = ["inputs -->", "outputs -->", "parameters -->", "locals -->"].contains(&name);
             } else if line.starts_with("<!-- END GENERATED ") {
                 in_table = false;
             } else if in_table {
                 lines.push(line);
             }
         }
-        for v in Simulator::variables() {
+        for v in M::variables() {
             let prefix = format!("| `{}` |", v.name);
             let rows: Vec<_> = lines.iter().filter(|line| line.starts_with(&prefix)).collect();
-            assert_eq!(rows.len(), 1, "docs/interface.md lists {} once", v.name);
-            let row = rows[0];
-            let cells: Vec<&str> = row.split(" | ").map(str::trim).collect();
+            assert_eq!(rows.len(), 1, "{} lists {} once", page.path, v.name);
+            let cells: Vec<&str> = rows[0].split(" | ").map(str::trim).collect();
             let causality = format!("{:?}", v.causality).to_lowercase();
             let (kind, unit) = match v.access {
                 Access::Real { .. } => ("Real", v.unit),
@@ -561,6 +731,72 @@ mod tests {
                 "display unit of {}",
                 v.name
             );
+        }
+    }
+
+    #[test]
+    fn every_page_lists_every_variable_with_causality_and_unit() {
+        page_lists_every_variable::<Simulator>(&PAGES[0]);
+        page_lists_every_variable::<Controller>(&PAGES[1]);
+        page_lists_every_variable::<WindField>(&PAGES[2]);
+    }
+
+    /// What the pages say of the variables shared with the hexacopter: the
+    /// same name has the same value reference, type and unit in both FMUs.
+    #[test]
+    fn shared_variables_are_declared_alike() {
+        let plant = Simulator::variables();
+        fn check<M: FmuModel>(plant: &[hexacopter_core::variables::Variable<Simulator>]) -> usize {
+            let mut shared = 0;
+            for v in M::variables() {
+                let Some(p) = plant.iter().find(|p| p.name == v.name) else {
+                    continue;
+                };
+                shared += 1;
+                assert_eq!(
+                    v.value_reference, p.value_reference,
+                    "value reference of {}",
+                    v.name
+                );
+                assert_eq!(v.base_type(), p.base_type(), "type of {}", v.name);
+                assert_eq!(v.unit, p.unit, "unit of {}", v.name);
+            }
+            shared
+        }
+        // Every variable of the controller is the plant's; the wind's are its
+        // outputs, inputs and seed.
+        assert_eq!(check::<Controller>(&plant), Controller::variables().len());
+        assert_eq!(check::<WindField>(&plant), 7);
+    }
+
+    /// The dependency table lists every output once.
+    #[test]
+    fn dependency_table_lists_every_output_once() {
+        fn outputs<M: FmuModel>() -> (Vec<String>, Vec<String>) {
+            let md = model_description::<M>();
+            let mut listed: Vec<String> = dependency_table(&md)
+                .rows
+                .into_iter()
+                .flat_map(|row| match row.into_iter().next() {
+                    Some(Cell::Codes(names)) => names,
+                    _ => panic!("the first cell names the outputs"),
+                })
+                .collect();
+            let mut declared: Vec<String> = M::variables()
+                .into_iter()
+                .filter(|v| v.causality == hexacopter_core::variables::Causality::Output)
+                .map(|v| v.name.to_string())
+                .collect();
+            listed.sort();
+            declared.sort();
+            (listed, declared)
+        }
+        for (listed, declared) in [
+            outputs::<Simulator>(),
+            outputs::<Controller>(),
+            outputs::<WindField>(),
+        ] {
+            assert_eq!(listed, declared);
         }
     }
 
