@@ -8,7 +8,19 @@ pub mod hexacopter;
 pub mod parameters;
 pub mod wind;
 
-use crate::variables::{flag, Capability, Interfaces};
+use crate::model::{ParamWarning, Severity};
+use crate::variables::{flag, Capability, Interfaces, Notice};
+
+impl Notice {
+    /// What initialization reports of an implausible airframe: a warning, or
+    /// only a note for the paper's own inertia (see [`ParamWarning::severity`]).
+    pub fn of(warning: &ParamWarning) -> Self {
+        Self {
+            warning: warning.severity() == Severity::Warning,
+            message: warning.to_string(),
+        }
+    }
+}
 
 /// The capability flags of a Co-Simulation FMU that samples on clocks of its
 /// own and has no derivatives: the controller's and the wind field's.

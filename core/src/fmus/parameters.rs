@@ -103,7 +103,6 @@ pub fn controller_parameters<M: Configured>(
 ) -> Vec<Variable<M>> {
     let lowest_mode = lowest_mode.as_i32();
     vec![
-
         Variable::integer_parameter(
             "control_mode",
             0,
@@ -115,47 +114,215 @@ pub fn controller_parameters<M: Configured>(
         Variable::boolean_parameter(
             "fault_detection",
             1,
-            "The internal controller knows rotor_health (perfect fault detection) and allocates around a lost rotor",
+            "The controller knows rotor_health (perfect fault detection) and allocates around a lost rotor",
             |s: &M| s.params().fault_detection,
             |s: &mut M, b| s.params_mut().fault_detection = b,
         ),
-        param!("control_period", 217, "s", "Controller sample period", control_period)
+        param!(
+            "control_period",
+            217,
+            "s",
+            "Controller sample period",
+            control_period
+        )
         .range(1e-5, 1.0)
         .display("ms"),
-        param!("tilt_max", 218, "rad", "Largest tilt set point, hypot(roll_cmd, pitch_cmd)", limits.tilt_max)
+        param!(
+            "tilt_max",
+            218,
+            "rad",
+            "Largest tilt set point, hypot(roll_cmd, pitch_cmd)",
+            limits.tilt_max
+        )
         .range(0.0, 1.4)
         .display("deg"),
-        param!("vz_max", 219, "m/s", "Largest climb or sink rate set point of the altitude loop", limits.vz_max)
+        param!(
+            "vz_max",
+            219,
+            "m/s",
+            "Largest climb or sink rate set point of the altitude loop",
+            limits.vz_max
+        )
         .at_least(0.0),
-        param!("v_xy_max", 220, "m/s", "Largest horizontal speed set point of the position loop", limits.velocity_xy_max)
+        param!(
+            "v_xy_max",
+            220,
+            "m/s",
+            "Largest horizontal speed set point of the position loop",
+            limits.velocity_xy_max
+        )
         .at_least(0.0),
-        param!("az_max", 221, "m/s2", "Largest vertical acceleration command of the vz loop", limits.accel_z_max)
+        param!(
+            "az_max",
+            221,
+            "m/s2",
+            "Largest vertical acceleration command of the vz loop",
+            limits.accel_z_max
+        )
         .at_least(0.0),
-        gain!("Kp_roll", 300, "N.m/rad", "Roll PID proportional gain (torque per rad)", roll.kp),
+        gain!(
+            "Kp_roll",
+            300,
+            "N.m/rad",
+            "Roll PID proportional gain (torque per rad)",
+            roll.kp
+        ),
         gain!("Ki_roll", 301, "N.m/(rad.s)", "Roll PID integral gain", roll.ki),
-        gain!("Kd_roll", 302, "N.m.s/rad", "Roll PID derivative gain (on the measured rate)", roll.kd),
-        gain!("Kp_pitch", 303, "N.m/rad", "Pitch PID proportional gain (torque per rad)", pitch.kp),
-        gain!("Ki_pitch", 304, "N.m/(rad.s)", "Pitch PID integral gain", pitch.ki),
-        gain!("Kd_pitch", 305, "N.m.s/rad", "Pitch PID derivative gain (on the measured rate)", pitch.kd),
-        gain!("Kp_yaw", 306, "N.m/rad", "Yaw PID proportional gain (torque per rad)", yaw.kp),
+        gain!(
+            "Kd_roll",
+            302,
+            "N.m.s/rad",
+            "Roll PID derivative gain (on the measured rate)",
+            roll.kd
+        ),
+        gain!(
+            "Kp_pitch",
+            303,
+            "N.m/rad",
+            "Pitch PID proportional gain (torque per rad)",
+            pitch.kp
+        ),
+        gain!(
+            "Ki_pitch",
+            304,
+            "N.m/(rad.s)",
+            "Pitch PID integral gain",
+            pitch.ki
+        ),
+        gain!(
+            "Kd_pitch",
+            305,
+            "N.m.s/rad",
+            "Pitch PID derivative gain (on the measured rate)",
+            pitch.kd
+        ),
+        gain!(
+            "Kp_yaw",
+            306,
+            "N.m/rad",
+            "Yaw PID proportional gain (torque per rad)",
+            yaw.kp
+        ),
         gain!("Ki_yaw", 307, "N.m/(rad.s)", "Yaw PID integral gain", yaw.ki),
-        gain!("Kd_yaw", 308, "N.m.s/rad", "Yaw PID derivative gain (on the measured rate)", yaw.kd),
-        gain!("Kp_z", 309, "1/s", "Altitude PID, eq. (32): vz set point per m of error", z.kp),
+        gain!(
+            "Kd_yaw",
+            308,
+            "N.m.s/rad",
+            "Yaw PID derivative gain (on the measured rate)",
+            yaw.kd
+        ),
+        gain!(
+            "Kp_z",
+            309,
+            "1/s",
+            "Altitude PID, eq. (32): vz set point per m of error",
+            z.kp
+        ),
         gain!("Ki_z", 310, "1/s2", "Altitude PID integral gain, eq. (32)", z.ki),
-        gain!("Kd_z", 311, "1", "Altitude PID derivative gain on measured vz, eq. (32)", z.kd),
-        gain!("Kp_vz", 312, "1/s", "Vertical velocity PI, eq. (33): acceleration per m/s (not in the paper)", vz.kp),
-        gain!("Ki_vz", 313, "1/s2", "Vertical velocity PI integral gain, eq. (33) (not in the paper)", vz.ki),
-        gain!("Kp_x", 314, "1/s", "x position PID, eq. (34): vx set point per m (not in the paper)", x.kp),
-        gain!("Ki_x", 315, "1/s2", "x position PID integral gain, eq. (34) (not in the paper)", x.ki),
-        gain!("Kd_x", 316, "1", "x position PID derivative gain on measured vx, eq. (34) (not in the paper)", x.kd),
-        gain!("Kp_y", 317, "1/s", "y position PID, eq. (34): vy set point per m (not in the paper)", y.kp),
-        gain!("Ki_y", 318, "1/s2", "y position PID integral gain, eq. (34) (not in the paper)", y.ki),
-        gain!("Kd_y", 319, "1", "y position PID derivative gain on measured vy, eq. (34) (not in the paper)", y.kd),
-        gain!("Kp_vx", 320, "rad.s/m", "x velocity PD, eq. (35): tilt per m/s of error (Table 6)", vx.kp),
-        gain!("Kd_vx", 321, "rad.s2/m", "x velocity PD derivative gain, eq. (35) (Table 6)", vx.kd),
-        gain!("Kp_vy", 322, "rad.s/m", "y velocity PD, eq. (35): tilt per m/s of error (Table 6)", vy.kp),
-        gain!("Kd_vy", 323, "rad.s2/m", "y velocity PD derivative gain, eq. (35) (Table 6)", vy.kd),
-        gain!("Ki_vx", 324, "rad/m", "x velocity loop integral gain (not in the paper; 0: the paper's PD)", vx.ki),
-        gain!("Ki_vy", 325, "rad/m", "y velocity loop integral gain (not in the paper; 0: the paper's PD)", vy.ki),
+        gain!(
+            "Kd_z",
+            311,
+            "1",
+            "Altitude PID derivative gain on measured vz, eq. (32)",
+            z.kd
+        ),
+        gain!(
+            "Kp_vz",
+            312,
+            "1/s",
+            "Vertical velocity PI, eq. (33): acceleration per m/s (not in the paper)",
+            vz.kp
+        ),
+        gain!(
+            "Ki_vz",
+            313,
+            "1/s2",
+            "Vertical velocity PI integral gain, eq. (33) (not in the paper)",
+            vz.ki
+        ),
+        gain!(
+            "Kp_x",
+            314,
+            "1/s",
+            "x position PID, eq. (34): vx set point per m (not in the paper)",
+            x.kp
+        ),
+        gain!(
+            "Ki_x",
+            315,
+            "1/s2",
+            "x position PID integral gain, eq. (34) (not in the paper)",
+            x.ki
+        ),
+        gain!(
+            "Kd_x",
+            316,
+            "1",
+            "x position PID derivative gain on measured vx, eq. (34) (not in the paper)",
+            x.kd
+        ),
+        gain!(
+            "Kp_y",
+            317,
+            "1/s",
+            "y position PID, eq. (34): vy set point per m (not in the paper)",
+            y.kp
+        ),
+        gain!(
+            "Ki_y",
+            318,
+            "1/s2",
+            "y position PID integral gain, eq. (34) (not in the paper)",
+            y.ki
+        ),
+        gain!(
+            "Kd_y",
+            319,
+            "1",
+            "y position PID derivative gain on measured vy, eq. (34) (not in the paper)",
+            y.kd
+        ),
+        gain!(
+            "Kp_vx",
+            320,
+            "rad.s/m",
+            "x velocity PD, eq. (35): tilt per m/s of error (Table 6)",
+            vx.kp
+        ),
+        gain!(
+            "Kd_vx",
+            321,
+            "rad.s2/m",
+            "x velocity PD derivative gain, eq. (35) (Table 6)",
+            vx.kd
+        ),
+        gain!(
+            "Kp_vy",
+            322,
+            "rad.s/m",
+            "y velocity PD, eq. (35): tilt per m/s of error (Table 6)",
+            vy.kp
+        ),
+        gain!(
+            "Kd_vy",
+            323,
+            "rad.s2/m",
+            "y velocity PD derivative gain, eq. (35) (Table 6)",
+            vy.kd
+        ),
+        gain!(
+            "Ki_vx",
+            324,
+            "rad/m",
+            "x velocity loop integral gain (not in the paper; 0: the paper's PD)",
+            vx.ki
+        ),
+        gain!(
+            "Ki_vy",
+            325,
+            "rad/m",
+            "y velocity loop integral gain (not in the paper; 0: the paper's PD)",
+            vy.ki
+        ),
     ]
 }

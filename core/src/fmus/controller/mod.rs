@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::{CascadedPid, ControlMode, ControlOutput, Gains, Measurement, Setpoints};
 use crate::fmi2::fmu_state::SerializableModel;
-use crate::model::{Allocation, EulerAngles, ParamError, HEXA_X, ROTOR_COUNT};
+use crate::model::{Allocation, EulerAngles, ParamError, ParamWarning, HEXA_X, ROTOR_COUNT};
 use crate::simulator::{Parameters, SimError, MAX_WORK_PER_STEP};
 use crate::variables::{DefaultExperiment, FmuInfo, Interfaces};
 
@@ -81,7 +81,7 @@ impl Default for Controller {
             control_mode: ControlMode::Position,
             ..Parameters::default()
         };
-        let pid = build(&params).expect("the default parameters are valid");
+        let (pid, _) = build(&params).expect("the default parameters are valid");
         Self {
             params,
             measured: MeasuredState::default(),
@@ -95,8 +95,9 @@ impl Default for Controller {
     }
 }
 
-fn build(params: &Parameters) -> Result<CascadedPid, SimError> {
-    params.airframe.validate()?;
+/// The loops for `params`, and the warnings about an implausible airframe.
+fn build(params: &Parameters) -> Result<(CascadedPid, Vec<ParamWarning>), SimError> {
+    let warnings = params.airframe.validate()?;
     if !(params.control_period.is_finite() && params.control_period > 0.0) {
         return Err(ParamError::NotPositive {
             name: "control_period",
@@ -108,17 +109,19 @@ fn build(params: &Parameters) -> Result<CascadedPid, SimError> {
     let allocation = Allocation::new(&HEXA_X, airframe.arm_length, airframe.c_t, airframe.c_tau);
     let mut pid = CascadedPid::with_allocation(airframe, &allocation, params.gains, params.limits);
     pid.set_mode(params.control_mode);
-    Ok(pid)
+    Ok((pid, warnings))
 }
 
 impl Controller {
-    /// Builds the loops from the parameters and starts the clock at `start` (s).
-    pub fn initialize(&mut self, start: f64) -> Result<(), SimError> {
-        self.pid = build(&self.params)?;
+    /// Builds the loops from the parameters and starts the clock at `start`
+    /// (s); returns the warnings about an implausible airframe.
+    pub fn initialize(&mut self, start: f64) -> Result<Vec<ParamWarning>, SimError> {
+        let (pid, warnings) = build(&self.params)?;
+        self.pid = pid;
         self.output = ControlOutput::default();
         self.clock = crate::simulator::SampleClock::new(start, self.params.control_period);
         self.time = start;
-        Ok(())
+        Ok(warnings)
     }
 
     /// Advances from `time` by `h` (s): a sample at every instant of the

@@ -249,8 +249,8 @@ impl FmuModel for Controller {
     }
 
     fn initialize(&mut self, start_time: f64) -> Result<Vec<Notice>, String> {
-        Controller::initialize(self, start_time).map_err(|e: SimError| e.to_string())?;
-        Ok(Vec::new())
+        let warnings = Controller::initialize(self, start_time).map_err(|e: SimError| e.to_string())?;
+        Ok(warnings.iter().map(Notice::of).collect())
     }
 
     fn step(&mut self, time: f64, h: f64) -> Result<(), String> {

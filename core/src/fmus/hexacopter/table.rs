@@ -3,7 +3,7 @@
 
 use crate::control::ControlMode;
 use crate::fmus::parameters::{allocation_parameters, controller_parameters, Configured};
-use crate::model::{Severity, ROTOR_COUNT, VEHICLE_STATE_COUNT};
+use crate::model::{ROTOR_COUNT, VEHICLE_STATE_COUNT};
 use crate::simulator::{Simulator, EVENT_INDICATOR_COUNT, LINEARIZED_INPUT_COUNT, LINEARIZED_OUTPUT_COUNT};
 use crate::variables::{FmuInfo, FmuModel, Notice, Slot, Variable};
 
@@ -886,13 +886,7 @@ impl FmuModel for Simulator {
 
     fn initialize(&mut self, start_time: f64) -> Result<Vec<Notice>, String> {
         let warnings = Simulator::initialize(self, start_time).map_err(|e| e.to_string())?;
-        Ok(warnings
-            .iter()
-            .map(|w| Notice {
-                warning: w.severity() == Severity::Warning,
-                message: w.to_string(),
-            })
-            .collect())
+        Ok(warnings.iter().map(Notice::of).collect())
     }
 
     fn step(&mut self, time: f64, h: f64) -> Result<(), String> {

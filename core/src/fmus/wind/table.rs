@@ -72,7 +72,7 @@ fn variables() -> Vec<V> {
         .display("deg"),
         param!("gust_amplitude", 402, "m/s", "Peak speed of the (1 - cos) gust; 0: no gust", gust_amplitude),
         param!("gust_start", 403, "s", "Time the gust starts", gust_start),
-        param!("gust_duration", 404, "s", "Duration of the gust, > 0", gust_duration).at_least(0.0),
+        param!("gust_duration", 404, "s", "Duration of the gust, > 0", gust_duration).range(1e-6, 1e9),
         param!(
             "gust_direction",
             405,
