@@ -300,7 +300,9 @@ impl Simulator {
         self.control = ControlOutput::default();
         self.controller_clock = SampleClock::new(start_time, self.params.control_period);
         self.time = start_time;
-        self.plant.set_surroundings(&self.surroundings);
+        // The new controller's health is that of intact rotors, and so is
+        // the new plant's: it is told of other surroundings with the plant.
+        self.apply_surroundings();
         self.on_ground = self.params.ground_contact && self.plant.is_held_by_ground();
         // The IMU reads once at the start; with a period of its own it then
         // samples at start + k period, k >= 1.
@@ -335,27 +337,38 @@ impl Simulator {
         if clocks.iter().flatten().any(|c| c.is_unresolved_at(end)) {
             return Err(SimError::TimeResolution { time: end });
         }
-        let ramped = !controlled && self.input_slopes.motor_speeds != [0.0; ROTOR_COUNT];
-        if ramped {
-            // The ramp is linear, so it is finite all through the step if it is
-            // at the end: checked before anything moves.
-            let at_end = self.inputs_at(h).motor_speeds;
-            if let Some((i, &value)) = at_end.iter().enumerate().find(|(_, w)| !w.is_finite()) {
-                return Err(SimError::Input(RotorSpeedError { motor: i + 1, value }));
+        // Some slope != 0.0 exactly when their bits, sign bits shifted out,
+        // are not all zero: one branch-free test of the six.
+        let slopes = self
+            .input_slopes
+            .motor_speeds
+            .iter()
+            .fold(0, |bits, v| bits | v.to_bits());
+        let ramped = !controlled && slopes << 1 != 0;
+        if controlled || ramped {
+            if ramped {
+                // The ramp is linear, so it is finite all through the step if it is
+                // at the end: checked before anything moves.
+                let at_end = self.inputs_at(h).motor_speeds;
+                if let Some((i, &value)) = at_end.iter().enumerate().find(|(_, w)| !w.is_finite()) {
+                    return Err(SimError::Input(RotorSpeedError { motor: i + 1, value }));
+                }
             }
-        } else if !controlled {
+            self.apply_surroundings();
+        } else {
+            // The command and the surroundings held over the step, with one
+            // update of the plant's held loads.
             self.plant
-                .set_rotor_speeds(&self.inputs.motor_speeds)
+                .set_inputs(&self.inputs.motor_speeds, &self.surroundings)
                 .map_err(SimError::Input)?;
         }
-        self.plant.set_surroundings(&self.surroundings);
         match clocks
             .iter()
             .flatten()
             .map(SampleClock::tolerance)
             .reduce(f64::min)
         {
-            None => self.advance(0.0, h),
+            None => self.advance(0.0, h, ramped),
             Some(tolerance) => {
                 let mut t = time;
                 // Instants due in [time, end): one due exactly at `end` runs at
@@ -380,7 +393,7 @@ impl Simulator {
                         .filter(|&(next, tolerance)| next < end - tolerance)
                         .map(|(next, _)| next)
                         .fold(end, f64::min);
-                    self.advance(t - time, target - t);
+                    self.advance(t - time, target - t, ramped);
                     t = target;
                 }
             }
@@ -400,10 +413,12 @@ impl Simulator {
     }
 
     /// Advances the plant by `h` (s) from `elapsed` (s) into the current step.
-    /// In mode 0 with ramped inputs each RK4 sub-step holds the ramp's value at
+    /// With `ramped` rotor speed inputs (mode 0 with slopes, which the caller
+    /// tested once for the step) each RK4 sub-step holds the ramp's value at
     /// its midpoint, second-order accurate like the ramp itself.
-    fn advance(&mut self, elapsed: f64, h: f64) {
-        if self.is_controlled() || self.input_slopes.motor_speeds == [0.0; ROTOR_COUNT] {
+    #[inline(always)]
+    fn advance(&mut self, elapsed: f64, h: f64, ramped: bool) {
+        if !ramped {
             self.plant.advance(h);
             return;
         }
@@ -415,6 +430,21 @@ impl Simulator {
             self.plant.advance(sub);
             at += sub;
         });
+    }
+
+    /// Passes the surroundings to the plant and, when they changed and the
+    /// controller runs with fault detection, their rotor health to the
+    /// controller: the health it reads at its next sample, told now because
+    /// the plant's comparison already says whether it changed (the
+    /// controller does nothing in between).
+    #[inline]
+    pub(crate) fn apply_surroundings(&mut self) {
+        if self.plant.set_surroundings(&self.surroundings)
+            && self.is_controlled()
+            && self.params.fault_detection
+        {
+            self.controller.set_rotor_health(&self.surroundings.health);
+        }
     }
 
     /// Whether the controller runs (modes 1 and 2).
@@ -440,9 +470,7 @@ impl Simulator {
     /// One controller sample at the current state, `elapsed` seconds into the
     /// current step (for ramped inputs).
     fn sample(&mut self, elapsed: f64) {
-        if self.params.fault_detection {
-            self.controller.set_rotor_health(&self.surroundings.health);
-        }
+        // The rotor health is already the controller's (`apply_surroundings`).
         let measurement = Measurement::from_state(self.plant.state());
         let setpoints = self.inputs_at(elapsed);
         self.control = self

@@ -164,11 +164,22 @@ impl ControlAllocator {
     /// The feasible thrust-only point for `thrust` (N, within [0, thrust_max]):
     /// `A^+ (T, 0, 0, 0)`, moved by the least null-space offset when a lost
     /// rotor puts it outside the box.
+    #[inline]
     fn thrust_only(&self, thrust: f64) -> Squares {
         let base: Squares = self.pinv.column(0) * thrust;
+        if self.degraded {
+            self.thrust_only_degraded(base)
+        } else {
+            base
+        }
+    }
+
+    /// [`Self::thrust_only`] of a degraded allocator, out of line: the
+    /// intact rotors' allocation, every sample, is only the product above.
+    fn thrust_only_degraded(&self, base: Squares) -> Squares {
         let tolerance = FEASIBILITY_TOLERANCE * self.square_max;
         match &self.null {
-            Some(null) if self.degraded && !in_box(&base, self.square_max, tolerance) => {
+            Some(null) if !in_box(&base, self.square_max, tolerance) => {
                 let z = nearest_null_offset(&base, null, self.square_max).unwrap_or_else(Vector2::zeros);
                 base + null * z
             }

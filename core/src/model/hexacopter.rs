@@ -9,7 +9,7 @@ use super::euler::EulerAngles;
 use super::ground::Ground;
 use super::integrator::{for_each_substep, rk4_step};
 use super::params::{Airframe, ParamError, ParamWarning};
-use super::rigid_body::{self, Loads, RigidBodyState};
+use super::rigid_body::{derivative_with, Loads, RigidBodyState};
 use super::rotors::{Allocation, Wrench, HEXA_X, ROTOR_COUNT};
 use super::vehicle::{Surroundings, Vehicle, VehicleState};
 
@@ -39,6 +39,17 @@ impl fmt::Display for RotorSpeedError {
 
 impl std::error::Error for RotorSpeedError {}
 
+/// The right-hand side [`Hexacopter::advance`] integrates.
+#[derive(Clone, Copy)]
+enum Rhs {
+    /// Loads that vary with the state, evaluated at every stage.
+    Varying,
+    /// The held loads, with extra terms (external loads).
+    HeldWithExtras,
+    /// The held loads of the paper's model.
+    Held,
+}
+
 /// The hexacopter plant, with no controller: rotor speed commands and
 /// surroundings in, motion out.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -62,7 +73,7 @@ impl Hexacopter {
     /// A validated plant with rotors stopped; the warnings list implausible parameters.
     pub fn new(airframe: Airframe, state: RigidBodyState) -> Result<(Self, Vec<ParamWarning>), ParamError> {
         let warnings = airframe.validate()?;
-        let plant = Self {
+        let mut plant = Self {
             airframe,
             vehicle: Vehicle::new(&airframe, &HEXA_X),
             ground: Ground::default(),
@@ -75,6 +86,7 @@ impl Hexacopter {
             surroundings: Surroundings::default(),
             held_loads: Loads::default(),
         };
+        plant.update_held_loads();
         Ok((plant, warnings))
     }
 
@@ -102,9 +114,7 @@ impl Hexacopter {
     /// take the commanded speeds at once; with them, the speeds follow.
     pub fn set_rotor_speeds(&mut self, command: &[f64; ROTOR_COUNT]) -> Result<(), RotorSpeedError> {
         self.set_rotor_commands(command)?;
-        if !self.vehicle.has_motor_dynamics() {
-            self.state.rotors = self.command;
-        }
+        self.rotors_follow_command();
         Ok(())
     }
 
@@ -113,20 +123,62 @@ impl Hexacopter {
     /// change only at events: without motor dynamics the rotors run at the
     /// command all the same, and the states are inert.
     pub fn set_rotor_commands(&mut self, command: &[f64; ROTOR_COUNT]) -> Result<(), RotorSpeedError> {
-        if let Some((i, &value)) = command.iter().enumerate().find(|(_, w)| !w.is_finite()) {
-            return Err(RotorSpeedError { motor: i + 1, value });
-        }
-        let limit = self.airframe.motor_speed_max;
-        self.command = command.map(|w| w.clamp(0.0, limit));
+        self.store_command(command)?;
         self.update_held_loads();
         Ok(())
     }
 
-    /// Sets wind, external force and torque and rotor health, held until the
-    /// next call. The caller checks them (finite, health in [0, 1]).
-    pub fn set_surroundings(&mut self, surroundings: &Surroundings) {
+    /// [`Self::set_rotor_speeds`] and [`Self::set_surroundings`] at once, with
+    /// one update of the held loads: a communication step's inputs. A
+    /// rejected command changes neither.
+    pub fn set_inputs(
+        &mut self,
+        command: &[f64; ROTOR_COUNT],
+        surroundings: &Surroundings,
+    ) -> Result<(), RotorSpeedError> {
+        self.store_command(command)?;
         self.surroundings = *surroundings;
         self.update_held_loads();
+        self.rotors_follow_command();
+        Ok(())
+    }
+
+    /// Checks and clamps a command and keeps it, without updating the held loads.
+    #[inline]
+    fn store_command(&mut self, command: &[f64; ROTOR_COUNT]) -> Result<(), RotorSpeedError> {
+        // w * 0 is +-0 for a finite w and NaN otherwise, so the bits of all
+        // six, sign bits shifted out, are zero exactly when all are finite:
+        // one branch-free test, and only a command that fails it looks for
+        // the culprit.
+        if command.iter().fold(0, |bits, w| bits | (w * 0.0).to_bits()) << 1 != 0 {
+            if let Some((i, &value)) = command.iter().enumerate().find(|(_, w)| !w.is_finite()) {
+                return Err(RotorSpeedError { motor: i + 1, value });
+            }
+        }
+        let limit = self.airframe.motor_speed_max;
+        self.command = command.map(|w| w.clamp(0.0, limit));
+        Ok(())
+    }
+
+    /// Without motor dynamics the rotors are at the command.
+    fn rotors_follow_command(&mut self) {
+        if !self.vehicle.has_motor_dynamics() {
+            self.state.rotors = self.command;
+        }
+    }
+
+    /// Sets wind, external force and torque and rotor health, held until the
+    /// next call. The caller checks them (finite, health in [0, 1]). The
+    /// same surroundings again, bit for bit, change nothing and cost no
+    /// update of the held loads (the simulator passes them on every step).
+    /// Returns whether they changed.
+    pub fn set_surroundings(&mut self, surroundings: &Surroundings) -> bool {
+        if surroundings.same_bits(&self.surroundings) {
+            return false;
+        }
+        self.surroundings = *surroundings;
+        self.update_held_loads();
+        true
     }
 
     /// What acts on the vehicle from outside.
@@ -134,8 +186,14 @@ impl Hexacopter {
         &self.surroundings
     }
 
+    /// The held loads depend on the command and the surroundings only. With
+    /// loads that vary with the state they are never used ([`Self::advance`]
+    /// and [`Self::ground_load`] evaluate the loads where they need them), so
+    /// they are not computed and keep their last value.
     fn update_held_loads(&mut self) {
-        self.held_loads = self.loads_at(&self.state);
+        if !self.vehicle.loads_vary_with_state() {
+            self.held_loads = self.vehicle.held_loads(&self.command, &self.surroundings);
+        }
     }
 
     /// The loads at state `s` under the current command and surroundings.
@@ -146,13 +204,22 @@ impl Hexacopter {
     }
 
     /// Integrates over `duration` (s) with RK4 sub-steps of at most the maximum step.
+    #[inline]
     pub fn advance(&mut self, duration: f64) {
-        let dynamic = self.vehicle.loads_vary_with_state();
-        let lag = self.vehicle.has_motor_dynamics();
-        for_each_substep(duration, self.max_step, |h| {
+        // The right-hand side is the same for every sub-step: chosen once,
+        // and held loads tested for extra terms once, not at each of the four
+        // evaluations of a step.
+        let rhs = if self.vehicle.loads_vary_with_state() {
+            Rhs::Varying
+        } else if self.held_loads.extras {
+            Rhs::HeldWithExtras
+        } else {
+            Rhs::Held
+        };
+        for_each_substep(duration, self.max_step, move |h| {
             if self.ground.holds(&self.state.body, || self.ground_load()) {
                 self.ground.rest(&mut self.state.body);
-                if lag {
+                if self.vehicle.has_motor_dynamics() {
                     // The rotors spin up or down on the ground as well.
                     let (vehicle, command) = (&self.vehicle, &self.command);
                     let surroundings = &self.surroundings;
@@ -163,14 +230,24 @@ impl Hexacopter {
                 }
                 return;
             }
-            if dynamic {
-                let (vehicle, command, surroundings) = (&self.vehicle, &self.command, &self.surroundings);
-                self.state = rk4_step(&self.state, h, |s| {
-                    vehicle.derivative(s, command, surroundings, false)
-                });
-            } else {
-                let (body, loads) = (&self.vehicle.body, &self.held_loads);
-                self.state.body = rk4_step(&self.state.body, h, |s| rigid_body::derivative(body, loads, s));
+            let (body, loads) = (&self.vehicle.body, &self.held_loads);
+            match rhs {
+                Rhs::Varying => {
+                    let (vehicle, command, surroundings) = (&self.vehicle, &self.command, &self.surroundings);
+                    self.state = rk4_step(&self.state, h, |s| {
+                        vehicle.derivative(s, command, surroundings, false)
+                    });
+                }
+                Rhs::HeldWithExtras => {
+                    self.state.body = rk4_step(&self.state.body, h, |s| {
+                        derivative_with::<_, true>(body, loads, s)
+                    });
+                }
+                Rhs::Held => {
+                    self.state.body = rk4_step(&self.state.body, h, |s| {
+                        derivative_with::<_, false>(body, loads, s)
+                    });
+                }
             }
             self.state.body.normalize_attitude();
             self.ground.touch_down(&mut self.state.body);
@@ -220,15 +297,15 @@ impl Hexacopter {
     /// integrator that owns it (Model Exchange); see [`Self::set_state`] for
     /// the normalizing one.
     pub fn set_state_unnormalized(&mut self, state: RigidBodyState) {
+        // Held loads do not depend on the state (see `update_held_loads`).
         self.state.body = state;
-        self.update_held_loads();
     }
 
     /// Replaces the rotor speed states (rad/s), as an external integrator
     /// computed them. Without motor dynamics they are not used.
     pub fn set_rotor_states(&mut self, rotors: &[f64; ROTOR_COUNT]) {
+        // Held loads do not depend on the state (see `update_held_loads`).
         self.state.rotors = *rotors;
-        self.update_held_loads();
     }
 
     /// The airframe parameters.

@@ -36,7 +36,11 @@ pub struct SensorNoise {
 
 impl SensorNoise {
     fn is_ideal(&self) -> bool {
-        self.density == 0.0 && self.bias_random_walk == 0.0 && self.turn_on_bias == 0.0
+        // Every one +-0 (== 0.0) exactly when their bits, sign bits shifted
+        // out, are all zero: one test instead of three branches, on the
+        // simulator's every step.
+        let bits = self.density.to_bits() | self.bias_random_walk.to_bits() | self.turn_on_bias.to_bits();
+        bits << 1 == 0
     }
 }
 

@@ -28,13 +28,30 @@ pub fn rk4_step<S: OdeState>(s: &S, h: f64, f: impl Fn(&S) -> S) -> S {
 /// subtraction, whose round-off grows with the number of steps (on a 100 s call
 /// with 1 ms steps it shortened the last step by 1e-10 s, and on 1000 s it
 /// added a 1.7e-8 s sliver step).
+#[inline]
 pub fn for_each_substep(duration: f64, max_step: f64, mut step: impl FnMut(f64)) {
     const SNAP: f64 = 1e-9;
+    // Below 2^52 the cast truncates, which for a positive ratio is the floor;
+    // from there on every f64 is an integer. Cheaper than floor(), which
+    // is a library call on x86-64 without SSE4.1.
+    const INTEGERS_FROM: f64 = 4503599627370496.0;
     let ratio = duration / max_step;
+    if ratio >= 1.0 - SNAP && ratio - 1.0 <= SNAP {
+        // The usual case, a duration of one step up to the snap (a
+        // communication step, or a span between controller samples, of the
+        // step's length up to round-off): one full step, as the general case
+        // below gives, without its work.
+        step(max_step);
+        return;
+    }
     if ratio.is_nan() || ratio <= SNAP {
         return;
     }
-    let mut full = ratio.floor();
+    let mut full = if ratio < INTEGERS_FROM {
+        (ratio as u64) as f64
+    } else {
+        ratio
+    };
     // Remaining fraction of a step, in [0, 1).
     let mut rest = ratio - full;
     if rest >= 1.0 - SNAP {

@@ -47,16 +47,24 @@ impl RigidBodyState {
     /// error, and an external integrator may hand over any length). A norm that
     /// overflows or underflows is handled by scaling by the largest component
     /// first; the usual case is one division. A zero quaternion stays zero.
+    #[inline]
     pub fn normalize_attitude(&mut self) {
         let norm = self.attitude.norm();
         if norm.is_normal() && norm.is_finite() {
             self.attitude /= norm;
         } else {
-            let largest = self.attitude.coords.amax();
-            if largest > 0.0 && largest.is_finite() {
-                self.attitude /= largest;
-                self.attitude /= self.attitude.norm();
-            }
+            self.normalize_attitude_by_largest();
+        }
+    }
+
+    /// The rare case of [`Self::normalize_attitude`], kept out of line so
+    /// that the usual one inlines into the integrator's loop as one division.
+    #[cold]
+    fn normalize_attitude_by_largest(&mut self) {
+        let largest = self.attitude.coords.amax();
+        if largest > 0.0 && largest.is_finite() {
+            self.attitude /= largest;
+            self.attitude /= self.attitude.norm();
         }
     }
 
@@ -232,12 +240,31 @@ pub fn derivative<T: RealField + Copy>(
     loads: &Loads<T>,
     s: &RigidBodyState<T>,
 ) -> RigidBodyState<T> {
+    if loads.extras {
+        derivative_with::<T, true>(body, loads, s)
+    } else {
+        derivative_with::<T, false>(body, loads, s)
+    }
+}
+
+/// [`derivative`] for loads whose `extras` is `EXTRAS`, for a caller that
+/// evaluates it several times under the same loads (the RK4 stages of one
+/// sub-step): it tests `extras` once for all of them, and without extras
+/// the function is the paper's model alone, with nothing of the extra terms
+/// left to compute or to keep in registers.
+#[inline]
+pub fn derivative_with<T: RealField + Copy, const EXTRAS: bool>(
+    body: &MassProperties<T>,
+    loads: &Loads<T>,
+    s: &RigidBodyState<T>,
+) -> RigidBodyState<T> {
+    debug_assert_eq!(loads.extras, EXTRAS);
     let nu = s.rates;
     let zero = T::zero();
     // (24) with R (not R^T), written in quaternion form as in (26).
     let mut acceleration =
         body_z_in_earth(&s.attitude) * (loads.thrust / body.mass) - Vector3::new(zero, zero, body.g);
-    if loads.extras {
+    if EXTRAS {
         // m dv/dt = G + Q(q) ([0, 0, T] + F_body) + F_ext.
         acceleration += (rotation_matrix(&s.attitude) * loads.force_body + loads.force_earth) / body.mass;
     }
@@ -249,7 +276,7 @@ pub fn derivative<T: RealField + Copy>(
     let j_nu = body.inertia.component_mul(&nu);
     let gyroscopic = Vector3::new(nu.y * h, -nu.x * h, zero);
     let mut net_torque = loads.torque - nu.cross(&j_nu) - gyroscopic;
-    if loads.extras {
+    if EXTRAS {
         net_torque.z -= loads.rotor_momentum_rate;
     }
     RigidBodyState {

@@ -1,7 +1,7 @@
 //! Rotor geometry and the 4x6 allocation from squared rotor speeds to
 //! thrust and body torques (paper eqs. 16-21).
 
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::{convert, RealField, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// Number of rotors of a hexacopter.
@@ -95,8 +95,9 @@ impl Allocation {
     }
 
     /// Signed rotor speed sum sum_i s_i w_i (rad/s) = -w_r of eq. (22); times
-    /// J_r it is the rotors' angular momentum along body +z.
-    pub fn spin_sum(&self, w: &[f64; ROTOR_COUNT]) -> f64 {
-        self.spins.iter().zip(w).map(|(s, w)| s * w).sum()
+    /// J_r it is the rotors' angular momentum along body +z. In any scalar, so
+    /// that the plant, its held loads and the Jacobians sum in one order.
+    pub fn spin_sum<T: RealField + Copy>(&self, w: &[T; ROTOR_COUNT]) -> T {
+        (0..ROTOR_COUNT).fold(T::zero(), |sum, i| sum + convert::<f64, T>(self.spins[i]) * w[i])
     }
 }

@@ -97,7 +97,29 @@ impl Surroundings {
     /// Whether the external force or torque is non-zero (the wind acts only
     /// with drag, the health through the wrench).
     pub fn has_external_loads(&self) -> bool {
-        self.force != Vector3::zeros() || self.torque != Vector3::zeros()
+        // Some component != 0.0 exactly when the bits of all six, sign bits
+        // shifted out, are not all zero: one branch-free test.
+        let bits = self
+            .force
+            .iter()
+            .chain(&self.torque)
+            .fold(0, |bits, v| bits | v.to_bits());
+        bits << 1 != 0
+    }
+
+    /// Whether `other` holds the same numbers bit for bit (0.0 and -0.0
+    /// differ, a NaN equals itself): whether anything computed from them can
+    /// differ. Branch-free, unlike `==` on fifteen floats.
+    pub fn same_bits(&self, other: &Self) -> bool {
+        let differ = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .fold(0, |d, (x, y)| d | (x.to_bits() ^ y.to_bits()))
+        };
+        let wind = differ(self.wind.as_slice(), other.wind.as_slice());
+        let force = differ(self.force.as_slice(), other.force.as_slice());
+        let torque = differ(self.torque.as_slice(), other.torque.as_slice());
+        (wind | force | torque | differ(&self.health, &other.health)) == 0
     }
 
     /// The same numbers in scalar `T`, with zero tangents.
@@ -160,7 +182,12 @@ impl Vehicle {
 
     /// Whether the air acts on the vehicle.
     pub fn has_drag(&self) -> bool {
-        self.body_drag != Vector3::zeros() || self.rotor_drag != 0.0
+        // Some coefficient != 0.0 exactly when the bits of all four, sign
+        // bits shifted out, are not all zero: one test instead of four
+        // branches, asked several times a step.
+        let d = &self.body_drag;
+        let bits = d.x.to_bits() | d.y.to_bits() | d.z.to_bits() | self.rotor_drag.to_bits();
+        bits << 1 != 0
     }
 
     /// Whether the loads depend on the state within a step (drag, or rotor
@@ -192,6 +219,7 @@ impl Vehicle {
     /// health `eta`: `A (eta_i w_i^2)`, eqs. (17)-(21). For f64, `convert`
     /// is the identity and 1.0 * w^2 = w^2, so intact rotors give the
     /// paper's bits.
+    #[inline]
     pub fn rotor_wrench<T: RealField + Copy>(
         &self,
         w: &[T; ROTOR_COUNT],
@@ -217,46 +245,75 @@ impl Vehicle {
         surroundings: &Surroundings<T>,
         all_terms: bool,
     ) -> Loads<T> {
-        let eta = &surroundings.health;
-        let (thrust, torque) = self.rotor_wrench(w, eta);
-        let spin = |i: usize| convert::<f64, T>(self.allocation.spins[i]);
-        let j_r: T = convert(self.rotor_inertia);
-        let rotor_momentum = j_r * (0..ROTOR_COUNT).fold(T::zero(), |sum, i| sum + spin(i) * w[i]);
-        let mut loads = Loads::paper(thrust, torque, rotor_momentum);
         let external = surroundings.force != Vector3::zeros() || surroundings.torque != Vector3::zeros();
-        if !(all_terms || self.loads_vary_with_state() || external) {
+        let extras = all_terms || self.loads_vary_with_state() || external;
+        let mut loads = self.loads_without_drag(w, w_rate, surroundings, extras);
+        if !(loads.extras && self.has_drag()) {
+            return loads;
+        }
+        let eta = &surroundings.health;
+        let air = rotation_matrix(&s.attitude).transpose() * (s.velocity - surroundings.wind);
+        let cd = self.body_drag.map(convert::<f64, T>);
+        // |v_a| v_a is differentiable at v_a = 0 (with derivative 0), but
+        // |v_a| alone is not: still air gets the limit, not 0/0.
+        let speed = air.norm();
+        let mut force = if speed > T::zero() {
+            -air.component_mul(&cd) * speed
+        } else {
+            Vector3::zeros()
+        };
+        let k_d: T = convert(self.rotor_drag);
+        if self.rotor_drag != 0.0 {
+            for i in 0..ROTOR_COUNT {
+                let hub = self.hubs.column(i).map(convert::<f64, T>);
+                let local = air + s.rates.cross(&hub);
+                let scale = -k_d * eta[i] * w[i];
+                let h_force = Vector3::new(local.x * scale, local.y * scale, T::zero());
+                force += h_force;
+                loads.torque += hub.cross(&h_force);
+            }
+        }
+        loads.force_body = force;
+        loads
+    }
+
+    /// The loads without drag, which need no state: the rotors' wrench and
+    /// angular momentum, and with `extras` also the momentum's rate and the
+    /// external loads (the caller decides: an external force or torque
+    /// needs them).
+    #[inline(always)]
+    fn loads_without_drag<T: RealField + Copy>(
+        &self,
+        w: &[T; ROTOR_COUNT],
+        w_rate: &[T; ROTOR_COUNT],
+        surroundings: &Surroundings<T>,
+        extras: bool,
+    ) -> Loads<T> {
+        let (thrust, torque) = self.rotor_wrench(w, &surroundings.health);
+        let j_r: T = convert(self.rotor_inertia);
+        let mut loads = Loads::paper(thrust, torque, j_r * self.allocation.spin_sum(w));
+        if !extras {
             return loads;
         }
         loads.extras = true;
-        loads.rotor_momentum_rate =
-            j_r * (0..ROTOR_COUNT).fold(T::zero(), |sum, i| sum + spin(i) * w_rate[i]);
+        loads.rotor_momentum_rate = j_r * self.allocation.spin_sum(w_rate);
         loads.force_earth = surroundings.force;
         loads.torque += surroundings.torque;
-        if self.has_drag() {
-            let air = rotation_matrix(&s.attitude).transpose() * (s.velocity - surroundings.wind);
-            let cd = self.body_drag.map(convert::<f64, T>);
-            // |v_a| v_a is differentiable at v_a = 0 (with derivative 0), but
-            // |v_a| alone is not: still air gets the limit, not 0/0.
-            let speed = air.norm();
-            let mut force = if speed > T::zero() {
-                -air.component_mul(&cd) * speed
-            } else {
-                Vector3::zeros()
-            };
-            let k_d: T = convert(self.rotor_drag);
-            if self.rotor_drag != 0.0 {
-                for i in 0..ROTOR_COUNT {
-                    let hub = self.hubs.column(i).map(convert::<f64, T>);
-                    let local = air + s.rates.cross(&hub);
-                    let scale = -k_d * eta[i] * w[i];
-                    let h_force = Vector3::new(local.x * scale, local.y * scale, T::zero());
-                    force += h_force;
-                    loads.torque += hub.cross(&h_force);
-                }
-            }
-            loads.force_body = force;
-        }
         loads
+    }
+
+    /// The loads of a vehicle whose loads do not vary with the state (see
+    /// [`Self::loads_vary_with_state`]) under the clamped rotor commands
+    /// `command` (rad/s): [`Self::loads`] at any state, without the work of
+    /// the drag and lag terms that are zero. What the plant holds between inputs.
+    pub fn held_loads(&self, command: &[f64; ROTOR_COUNT], surroundings: &Surroundings) -> Loads {
+        debug_assert!(!self.loads_vary_with_state());
+        self.loads_without_drag(
+            command,
+            &[0.0; ROTOR_COUNT],
+            surroundings,
+            surroundings.has_external_loads(),
+        )
     }
 
     /// The time derivative of the whole state under the clamped rotor

@@ -81,7 +81,7 @@ impl Simulator {
             // Inputs are checked for finiteness when set.
             let _ = self.plant.set_rotor_commands(&self.inputs.motor_speeds);
         }
-        self.plant.set_surroundings(&self.surroundings);
+        self.apply_surroundings();
     }
 
     /// Time derivatives of the continuous states under the inputs; those of
