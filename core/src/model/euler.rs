@@ -85,9 +85,21 @@ impl EulerAngles {
 
 /// Wraps an angle (rad) to (-pi, pi].
 pub fn wrap_angle(a: f64) -> f64 {
-    let w = a.rem_euclid(2.0 * PI);
+    const TAU: f64 = 2.0 * PI;
+    // Within one turn a % TAU is a itself, so rem_euclid is at most the one
+    // addition it makes for a negative remainder: the same bits without the
+    // fmod call (the attitude loop wraps two errors every sample).
+    let w = if a.abs() < TAU {
+        if a < 0.0 {
+            a + TAU
+        } else {
+            a
+        }
+    } else {
+        a.rem_euclid(TAU)
+    };
     if w > PI {
-        w - 2.0 * PI
+        w - TAU
     } else {
         w
     }
