@@ -54,7 +54,12 @@ impl ThrustModel {
     /// `T = m (g + a) / (cos roll cos pitch)` (N), with the floor and the
     /// beyond-the-floor blend toward `T_max / 2` of the module docs; in `[0, T_max]`.
     pub fn thrust(&self, accel_cmd: f64, roll: f64, pitch: f64) -> f64 {
-        let tilt_cos = roll.cos() * pitch.cos();
+        self.thrust_of_cosines(accel_cmd, roll.cos(), pitch.cos())
+    }
+
+    /// [`Self::thrust`] from cos(roll) and cos(pitch).
+    pub fn thrust_of_cosines(&self, accel_cmd: f64, cos_roll: f64, cos_pitch: f64) -> f64 {
+        let tilt_cos = cos_roll * cos_pitch;
         let floor = self.tilt_cos_min;
         let thrust = if tilt_cos >= floor {
             self.mass * (self.g + accel_cmd) / tilt_cos

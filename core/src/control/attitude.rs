@@ -46,11 +46,37 @@ use crate::model::EulerAngles;
 /// 0.06 deg of +-90 deg), where the Euler rates are undefined.
 const COS_PITCH_MIN: f64 = 1e-3;
 
+/// Sines and cosines of a measured roll and pitch. The Euler-rate kinematics
+/// and the thrust's tilt compensation both need them: a sample takes them
+/// once (`sin_cos` is `sin` and `cos`, so the values are the same bits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tilt {
+    /// sin(roll), cos(roll).
+    pub roll: (f64, f64),
+    /// sin(pitch), cos(pitch).
+    pub pitch: (f64, f64),
+}
+
+impl Tilt {
+    /// The sines and cosines of `angles`' roll and pitch.
+    pub fn of(angles: &EulerAngles) -> Self {
+        Self {
+            roll: angles.roll.sin_cos(),
+            pitch: angles.pitch.sin_cos(),
+        }
+    }
+}
+
 /// ZYX Euler angle rates (rad/s) from body rates `(p, q, r)` (rad/s).
 pub fn euler_rates(angles: &EulerAngles, body_rates: &Vector3<f64>) -> Vector3<f64> {
-    let (sin_roll, cos_roll) = angles.roll.sin_cos();
-    let cos_pitch = angles.pitch.cos().max(COS_PITCH_MIN);
-    let tan_pitch = angles.pitch.sin() / cos_pitch;
+    euler_rates_of(&Tilt::of(angles), body_rates)
+}
+
+/// [`euler_rates`] from the sines and cosines of the angles.
+fn euler_rates_of(tilt: &Tilt, body_rates: &Vector3<f64>) -> Vector3<f64> {
+    let (sin_roll, cos_roll) = tilt.roll;
+    let cos_pitch = tilt.pitch.1.max(COS_PITCH_MIN);
+    let tan_pitch = tilt.pitch.0 / cos_pitch;
     let (p, q, r) = (body_rates.x, body_rates.y, body_rates.z);
     let about_z = q * sin_roll + r * cos_roll;
     Vector3::new(
@@ -93,7 +119,20 @@ impl AttitudeController {
         body_rates: &Vector3<f64>,
         dt: f64,
     ) -> Vector3<f64> {
-        let rates = euler_rates(measured, body_rates);
+        self.update_with_tilt(reference, measured, &Tilt::of(measured), body_rates, dt)
+    }
+
+    /// [`Self::update`] with the sines and cosines of the measured roll and
+    /// pitch already taken.
+    pub fn update_with_tilt(
+        &mut self,
+        reference: &EulerAngles,
+        measured: &EulerAngles,
+        tilt: &Tilt,
+        body_rates: &Vector3<f64>,
+        dt: f64,
+    ) -> Vector3<f64> {
+        let rates = euler_rates_of(tilt, body_rates);
         Vector3::new(
             self.roll
                 .update_error(wrap_angle(reference.roll - measured.roll), rates.x, dt),

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::allocation::{Allocated, ControlAllocator};
 use super::altitude::{AltitudeController, ThrustModel};
-use super::attitude::AttitudeController;
+use super::attitude::{AttitudeController, Tilt};
 use super::horizontal::{limit_tilt, HorizontalController};
 use super::pid::PidGains;
 use crate::model::{Airframe, Allocation, EulerAngles, RigidBodyState, Wrench, HEXA_X, ROTOR_COUNT};
@@ -442,9 +442,12 @@ impl CascadedPid {
             thrust_max: self.allocator.thrust_max(),
             tilt_cos_min: self.limits.tilt_compensation_max.cos().max(0.0),
         };
+        let tilt = Tilt::of(&m.euler);
         let wrench = Wrench {
-            thrust: thrust_model.thrust(vertical.accel_cmd, m.euler.roll, m.euler.pitch),
-            torque: self.attitude.update(&attitude_ref, &m.euler, &m.rates, dt),
+            thrust: thrust_model.thrust_of_cosines(vertical.accel_cmd, tilt.roll.1, tilt.pitch.1),
+            torque: self
+                .attitude
+                .update_with_tilt(&attitude_ref, &m.euler, &tilt, &m.rates, dt),
         };
         let Allocated {
             rotor_speeds,
