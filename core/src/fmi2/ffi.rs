@@ -10,10 +10,11 @@ use super::fmu_state::FmuState;
 use super::fmu_state::SerializableModel;
 use super::instance::{CallResult, Failure, Instance};
 use super::logger::{Category, Logger};
+use super::shared::SharedTable;
 use super::states::{Call, Interface, State};
 use super::types::fmi2Status::*;
 use super::types::*;
-use crate::variables::{guid, Access, BaseType, FmuModel};
+use crate::variables::{Access, BaseType, FmuModel};
 
 fn error(message: impl Into<String>) -> Failure {
     Failure {
@@ -199,13 +200,14 @@ pub unsafe fn fmi2Instantiate<M: SerializableModel>(
                 ))
             }
         };
-        let expected = guid::<M>();
+        let table = SharedTable::<M>::acquire();
+        let expected = &table.guid;
         match string(fmuGUID, "fmuGUID") {
             Ok(given) if given == expected => {}
             Ok(given) => return fail(format!("fmuGUID {given} does not match this binary's {expected}")),
             Err(e) => return fail(e.message),
         }
-        let instance = Box::new(Instance::<M>::new(interface, logger));
+        let instance = Box::new(Instance::<M>::with_table(interface, logger, table));
         instance.logger.log_in(
             Category::Events,
             fmi2OK,

@@ -35,7 +35,7 @@ use serde::{Deserialize, Serialize};
 use super::instance::{CallResult, Failure, Instance};
 use super::states::{Call, Interface, State};
 use super::types::fmi2Status::*;
-use crate::variables::{guid, Access, FmuModel};
+use crate::variables::{Access, FmuModel};
 
 /// First bytes of every serialized FMU state.
 pub const MAGIC: [u8; 8] = *b"HEXAFMU\0";
@@ -155,8 +155,7 @@ impl<M: SerializableModel> Instance<M> {
         // compile error here until it is either saved or marked as not state.
         let Instance {
             model,
-            variables: _,
-            lookup: _,
+            table: _,
             state,
             interface,
             logger: _,
@@ -209,7 +208,7 @@ impl<M: SerializableModel> Instance<M> {
     fn encode(&self, saved: &FmuState<M>) -> Result<Vec<u8>, Failure> {
         let payload =
             postcard::to_stdvec(saved).map_err(|e| error(format!("cannot encode the FMU state: {e}")))?;
-        let guid = guid::<M>();
+        let guid = &self.table.guid;
         let guid_len = u32::try_from(guid.len()).expect("a GUID is short");
         let mut bytes = Vec::with_capacity(HEADER_LEN + guid.len() + payload.len() + CHECKSUM_LEN);
         bytes.extend_from_slice(&MAGIC);
@@ -301,7 +300,7 @@ impl<M: SerializableModel> Instance<M> {
                 "checksum mismatch (stored {stored:016x}, computed {computed:016x}): the bytes are corrupted"
             )));
         }
-        let expected = guid::<M>();
+        let expected = &self.table.guid;
         let given = &bytes[HEADER_LEN..HEADER_LEN + guid_len];
         if given != expected.as_bytes() {
             return Err(error(format!(
@@ -328,7 +327,7 @@ impl<M: SerializableModel> Instance<M> {
     /// the model's own.
     fn check_restored(&self, saved: &FmuState<M>) -> Result<(), String> {
         saved.check()?;
-        for v in self.variables.iter().filter(|v| v.is_settable()) {
+        for v in self.table.variables.iter().filter(|v| v.is_settable()) {
             let x = match v.access {
                 Access::Real { get, .. } => get(&saved.model),
                 Access::Integer { get, .. } => f64::from(get(&saved.model)),

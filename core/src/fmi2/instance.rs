@@ -3,6 +3,7 @@
 //! strings by `ffi` before anything here runs.
 
 use super::logger::{Category, Logger};
+use super::shared::SharedTable;
 use super::states::{Call, Interface, State};
 use super::types::fmi2Status::{self, *};
 use crate::variables::{Access, BaseType, Causality, FmuModel, Variability, Variable};
@@ -33,9 +34,9 @@ const TIME_TOLERANCE: f64 = 1e-9;
 pub struct Instance<M: FmuModel> {
     /// The model.
     pub model: M,
-    pub(super) variables: Vec<Variable<M>>,
-    /// Per base type, value reference -> index into `variables`.
-    pub(super) lookup: [Vec<Option<u32>>; 3],
+    /// The variable table, its lookup and the GUID, shared with the other
+    /// instances of the model.
+    pub(super) table: SharedTable<M>,
     /// Current state of the standard's state machine.
     pub state: State,
     /// The interface kind.
@@ -51,20 +52,14 @@ pub struct Instance<M: FmuModel> {
 impl<M: FmuModel> Instance<M> {
     /// A new instance in state Instantiated.
     pub fn new(interface: Interface, logger: Logger) -> Self {
-        let variables = M::variables();
-        let mut lookup: [Vec<Option<u32>>; 3] = Default::default();
-        for (index, v) in variables.iter().enumerate() {
-            let table = &mut lookup[v.base_type() as usize];
-            let vr = v.value_reference as usize;
-            if table.len() <= vr {
-                table.resize(vr + 1, None);
-            }
-            table[vr] = Some(index as u32);
-        }
+        Self::with_table(interface, logger, SharedTable::acquire())
+    }
+
+    /// [`Self::new`] with the model's tables already acquired.
+    pub(super) fn with_table(interface: Interface, logger: Logger, table: SharedTable<M>) -> Self {
         Self {
             model: M::default(),
-            variables,
-            lookup,
+            table,
             state: State::Instantiated,
             interface,
             logger,
@@ -157,11 +152,11 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub(super) fn find(&self, base: BaseType, vr: u32) -> Result<&Variable<M>, Failure> {
-        self.lookup[base as usize]
+        self.table.lookup[base as usize]
             .get(vr as usize)
             .copied()
             .flatten()
-            .map(|i| &self.variables[i as usize])
+            .map(|i| &self.table.variables[i as usize])
             .ok_or_else(|| error(format!("unknown {base:?} value reference {vr}")))
     }
 
@@ -249,8 +244,8 @@ impl<M: FmuModel> Instance<M> {
         }
         for (vr, &raw) in vrs.iter().zip(values) {
             let value = convert(raw);
-            let index = self.lookup[base as usize][*vr as usize].expect("checked above") as usize;
-            let v = &self.variables[index];
+            let index = self.table.lookup[base as usize][*vr as usize].expect("checked above") as usize;
+            let v = &self.table.variables[index];
             if v.causality == Causality::Parameter {
                 self.parameters_changed = true;
             }

@@ -53,6 +53,7 @@ impl<M: FmuModel> Instance<M> {
             let v = self.find(BaseType::Real, vr)?;
             check_order(&v.name, order)?;
             let derivative = self
+                .table
                 .variables
                 .iter()
                 .find(|d| d.derivative_of == Some(v.name.as_ref()))

@@ -13,5 +13,6 @@ pub mod logger;
 pub mod model_exchange;
 #[cfg(test)]
 mod panic_tests;
+pub mod shared;
 pub mod states;
 pub mod types;

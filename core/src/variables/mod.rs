@@ -8,7 +8,7 @@ mod log_categories;
 mod units;
 
 pub use description::{flag, model_description, model_description_xml, Capability, Interfaces};
-pub use guid::guid;
+pub use guid::{guid, guid_of};
 pub use log_categories::Category;
 pub use units::{UnitDef, UNITS};
 
