@@ -285,15 +285,8 @@ impl ControlAllocator {
         let tolerance = FEASIBILITY_TOLERANCE * self.square_max;
         let (squares, roll_pitch_scale, yaw_scale) = if in_box(&full, self.square_max, tolerance) {
             (full, 1.0, 1.0)
-        } else if let (true, Some(null)) = (self.degraded, &self.null) {
-            self.redistribute_without_yaw(null, &base, &roll_pitch, yaw)
-        } else if let Some(null) = &self.null {
-            self.redistribute(null, &base, &roll_pitch, &yaw_part)
         } else {
-            let roll_pitch_scale = max_scale_along(&base, &roll_pitch, 1.0, self.square_max);
-            let base = base + roll_pitch * roll_pitch_scale;
-            let yaw_scale = max_scale_along(&base, &yaw_part, 1.0, self.square_max);
-            (base + yaw_part * yaw_scale, roll_pitch_scale, yaw_scale)
+            self.saturated(&base, &roll_pitch, &yaw_part, yaw)
         };
 
         let rotor_speeds: [f64; ROTOR_COUNT] = std::array::from_fn(|i| {
@@ -306,6 +299,31 @@ impl ControlAllocator {
             wrench: self.wrench_of(&rotor_speeds),
             roll_pitch_scale: roll_pitch_scale * roll_pitch_bound,
             yaw_scale: yaw_scale * yaw_bound,
+        }
+    }
+
+    /// Where `A^+ u` is out of range: the priorities of the module docs.
+    /// Kept out of line and marked cold: most samples are in range, and with
+    /// this inlined [`Self::allocate`] kept a frame of 2 kB and the vectors
+    /// it needs in memory on every sample.
+    #[cold]
+    #[inline(never)]
+    fn saturated(
+        &self,
+        base: &Squares,
+        roll_pitch: &Squares,
+        yaw_part: &Squares,
+        yaw: f64,
+    ) -> (Squares, f64, f64) {
+        if let (true, Some(null)) = (self.degraded, &self.null) {
+            self.redistribute_without_yaw(null, base, roll_pitch, yaw)
+        } else if let Some(null) = &self.null {
+            self.redistribute(null, base, roll_pitch, yaw_part)
+        } else {
+            let roll_pitch_scale = max_scale_along(base, roll_pitch, 1.0, self.square_max);
+            let base = base + roll_pitch * roll_pitch_scale;
+            let yaw_scale = max_scale_along(&base, yaw_part, 1.0, self.square_max);
+            (base + yaw_part * yaw_scale, roll_pitch_scale, yaw_scale)
         }
     }
 
@@ -468,13 +486,29 @@ fn in_box(squares: &Squares, square_max: f64, tolerance: f64) -> bool {
 /// Brings `(a, b)` inside `|a| <= bound_a`, `|b| <= bound_b` by one common
 /// factor, returned third (relative to the request; 0 for an infinite one,
 /// whose direction is kept). NaN counts as 0.
+#[inline]
 fn bound_pair(a: f64, b: f64, bound_a: f64, bound_b: f64) -> (f64, f64, f64) {
     let (a, b) = (sanitize(a), sanitize(b));
     if a.is_infinite() || b.is_infinite() {
-        let unit = |v: f64| if v.is_infinite() { v.signum() } else { 0.0 };
-        let (a, b, _) = bound_pair(unit(a) * bound_a, unit(b) * bound_b, bound_a, bound_b);
-        return (a, b, 0.0);
+        return bound_infinite_pair(a, b, bound_a, bound_b);
     }
+    bound_finite_pair(a, b, bound_a, bound_b)
+}
+
+/// [`bound_pair`] of an infinite request: its direction, at the bounds.
+/// Out of line, so that the recursion does not keep `bound_pair` from
+/// inlining into every sample's allocation.
+#[cold]
+#[inline(never)]
+fn bound_infinite_pair(a: f64, b: f64, bound_a: f64, bound_b: f64) -> (f64, f64, f64) {
+    let unit = |v: f64| if v.is_infinite() { v.signum() } else { 0.0 };
+    let (a, b, _) = bound_pair(unit(a) * bound_a, unit(b) * bound_b, bound_a, bound_b);
+    (a, b, 0.0)
+}
+
+/// [`bound_pair`] of finite `a`, `b` (NaN already 0).
+#[inline]
+fn bound_finite_pair(a: f64, b: f64, bound_a: f64, bound_b: f64) -> (f64, f64, f64) {
     let mut factor = 1.0_f64;
     if a.abs() > bound_a {
         factor = factor.min(bound_a / a.abs());
