@@ -159,7 +159,10 @@ impl Pid {
             return 0.0_f64.clamp(self.min, self.max);
         }
         let step = if dt > 0.0 { ki * error * dt } else { 0.0 };
-        if step.is_finite() && step != 0.0 {
+        // `step * 0.0 == 0.0` is `step.is_finite()` (an infinity or a NaN
+        // times zero is NaN) in two instructions rather than the bit tests
+        // `is_finite` compiles to, in every loop at every sample.
+        if step != 0.0 && step * 0.0 == 0.0 {
             let candidate = self.integral + step;
             let unsaturated = proportional + candidate + derivative;
             // Conditional integration: integrating while the output is pinned at
