@@ -268,7 +268,9 @@ impl<M: FmuModel> Instance<M> {
                 "currentCommunicationPoint = {current} does not match the FMU's time {time}"
             )));
         }
-        if !(h > 0.0 && h.is_finite()) {
+        // `h < INFINITY` is `is_finite` once h > 0, in one comparison rather
+        // than the bit tests the pair compiled to, at every step.
+        if !(h > 0.0 && h < f64::INFINITY) {
             return Err(error(format!(
                 "communicationStepSize = {h} must be finite and > 0"
             )));
