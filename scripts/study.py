@@ -377,4 +377,8 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    # Run as the module `study`, not `__main__`: Dask pickles `run_batch` by
+    # its module's name, and workers can import `study` but not our `__main__`.
+    import study as _study
+
+    _study.main()
