@@ -306,6 +306,11 @@ impl Vehicle {
     /// [`Self::loads_vary_with_state`]) under the clamped rotor commands
     /// `command` (rad/s): [`Self::loads`] at any state, without the work of
     /// the drag and lag terms that are zero. What the plant holds between inputs.
+    // Inlined so that the plant writes the loads into its field directly:
+    // returned through a temporary, the two 8-byte stores of the momentum and
+    // its rate were read back as one 16-byte load, a store-forwarding stall
+    // that cost about 14 ns a step (more than the rest of the update).
+    #[inline(always)]
     pub fn held_loads(&self, command: &[f64; ROTOR_COUNT], surroundings: &Surroundings) -> Loads {
         debug_assert!(!self.loads_vary_with_state());
         self.loads_without_drag(
