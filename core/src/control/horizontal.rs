@@ -122,6 +122,10 @@ impl HorizontalController {
 
     /// One sample: set point `reference` (x_ref, y_ref) (m), measured earth
     /// position (m) and velocity (m/s), measured `yaw` (rad), sample period `dt` (s).
+    // Inlined into the cascade, its one caller: returned through memory, the
+    // velocity set point's two 8-byte stores were read back as one 16-byte
+    // load, a store-forwarding stall at every sample.
+    #[inline]
     pub fn update(
         &mut self,
         reference: Vector2<f64>,
