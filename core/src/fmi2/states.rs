@@ -180,6 +180,7 @@ const CS_STATUS: u16 = mask(&[StepComplete, StepFailed, StepCanceled, Terminated
 impl Call {
     /// The states in which the standard allows this call. Set* is refined per
     /// variable by the instance (causality, variability, initial).
+    #[inline]
     const fn legal_states(self) -> u16 {
         match self {
             Self::SetDebugLogging | Self::Reset | Self::FreeInstance => ALL_BUT_FATAL,
@@ -274,7 +275,9 @@ impl Call {
         }
     }
 
-    /// Whether the call is legal in `state`.
+    /// Whether the call is legal in `state`. Inlined, so that a call known
+    /// where it is checked (each fmi2 function's own) tests a constant mask.
+    #[inline]
     pub fn is_legal_in(self, state: State) -> bool {
         self.legal_states() & state.bit() != 0
     }
