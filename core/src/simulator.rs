@@ -473,11 +473,15 @@ impl Simulator {
         // The rotor health is already the controller's (`apply_surroundings`).
         let measurement = Measurement::from_state(self.plant.state());
         let setpoints = self.inputs_at(elapsed);
-        self.control = self
+        let control = self
             .controller
             .update(&measurement, &setpoints, self.params.control_period);
-        // The allocation never returns a non-finite speed.
-        let _ = self.plant.set_rotor_speeds(&self.control.rotor_speeds);
+        // The allocation never returns a non-finite speed. The plant reads the
+        // speeds before the output is copied into `self.control`: read from
+        // the copy, they waited for the copy's wide loads of the fresh
+        // output (store forwarding fails there) at every sample.
+        let _ = self.plant.set_rotor_speeds(&control.rotor_speeds);
+        self.control = control;
         self.controller_clock.tick();
     }
 
