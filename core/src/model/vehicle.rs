@@ -109,7 +109,7 @@ impl Surroundings {
 
     /// Whether `other` holds the same numbers bit for bit (0.0 and -0.0
     /// differ, a NaN equals itself): whether anything computed from them can
-    /// differ. Branch-free, unlike `==` on fifteen floats.
+    /// differ, which `==` on the values does not say.
     pub fn same_bits(&self, other: &Self) -> bool {
         let differ = |a: &[f64], b: &[f64]| {
             a.iter()
