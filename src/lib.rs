@@ -1,11 +1,13 @@
 //! The hexacopter FMU's shared library: a flight-dynamics model after Le &
-//! Nam (2015), one FMI 2.0 FMU that offers both Co-Simulation and Model
-//! Exchange, with FMU state and exact directional derivatives.
+//! Nam (2015), one binary for an FMI 2.0 and an FMI 3.0 FMU, each offering
+//! Co-Simulation and Model Exchange, with FMU state and exact directional
+//! derivatives.
 //!
 //! Everything it runs lives in [`hexacopter_core`] (re-exported here under
 //! the same module names, so `hexacopter::model`, `hexacopter::simulator`,
 //! ... are the core's); this crate adds only the FMU's exports: the shared FMI
-//! 2.0 boundary instantiated for [`simulator::Simulator`], in [`fmi2::ffi`].
+//! 2.0 and 3.0 boundary instantiated for [`simulator::Simulator`], in
+//! [`fmi2::ffi`] and [`fmi3::ffi`].
 //! Frames, motor numbering and units are in `docs/conventions.md`, the
 //! variables an importer sees in `docs/interface.md`.
 
@@ -30,4 +32,16 @@ pub mod fmi2 {
     }
 
     hexacopter_core::export_fmi2!(hexacopter_core::simulator::Simulator);
+}
+
+/// The FMI 3.0 boundary of [`hexacopter_core::fmi3`], with this FMU's exports.
+pub mod fmi3 {
+    pub use hexacopter_core::fmi3::*;
+
+    /// The exported `fmi3*` functions of the hexacopter FMU.
+    pub mod ffi {
+        pub use super::fmi3_exports::*;
+    }
+
+    hexacopter_core::export_fmi3!(hexacopter_core::simulator::Simulator);
 }

@@ -18,6 +18,7 @@ use hexacopter::fmi2::fmu_state::{fnv1a64, FORMAT_VERSION, HEADER_LEN, MAGIC};
 use hexacopter::fmi2::instance::Instance;
 use hexacopter::fmi2::logger::Logger;
 use hexacopter::fmi2::states::{Interface, State};
+use hexacopter::fmi2::status::Status;
 use hexacopter::fmi2::types::fmi2Status::{self, *};
 use hexacopter::fmi2::types::*;
 use hexacopter::simulator::Simulator;
@@ -279,7 +280,7 @@ fn a_state_of_another_interface_kind_is_refused() {
     let state = me.deserialize_fmu_state(&bytes).unwrap();
     let mut me = me;
     let refused = me.set_fmu_state(&state).unwrap_err();
-    assert_eq!(refused.status, fmi2Error);
+    assert_eq!(refused.status, Status::Error);
     assert!(refused.message.contains("CoSimulation"), "{}", refused.message);
     assert_eq!(me.state, State::Instantiated);
 }
@@ -335,7 +336,7 @@ fn deserialize_error(bytes: &[u8]) -> String {
     match inst.deserialize_fmu_state(bytes) {
         Ok(_) => panic!("accepted {} bytes", bytes.len()),
         Err(e) => {
-            assert_eq!(e.status, fmi2Error);
+            assert_eq!(e.status, Status::Error);
             assert!(!e.message.is_empty());
             e.message
         }

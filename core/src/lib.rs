@@ -1,9 +1,9 @@
 //! The shared parts of the workspace's FMUs: the hexacopter's physics and
 //! controller, the simulator that combines them, each FMU's model and variable
-//! table, and the FMI 2.0 boundary they all use. This crate exports no
+//! table, and the FMI 2.0 and 3.0 boundary they all use. This crate exports no
 //! symbol: each FMU's cdylib (the workspace root for the hexacopter,
 //! `fmus/controller`, `fmus/wind`) asks for its exports once, with
-//! [`export_fmi2!`] and its model type.
+//! [`export_fmi2!`] and [`export_fmi3!`] and its model type.
 //!
 //! Layers, each using only the ones before it in this list:
 //! - [`model`]: the physics (airframe, rotors and allocation, the vehicle's
@@ -20,8 +20,10 @@
 //!   from one (with the `model-description` crate).
 //! - [`fmus`]: the FMUs, one folder each: the hexacopter, the controller, the
 //!   wind field, each a model with its variable table.
-//! - [`fmi2`]: the C boundary and the only `unsafe` code, generic over the
-//!   table's `FmuModel` trait, and [`export_fmi2!`].
+//! - [`fmi`], [`fmi2`], [`fmi3`]: the C boundary and the only `unsafe`
+//!   code, generic over the table's `FmuModel` trait: one instance type with
+//!   the standard's checks (`fmi`) under two thin C layers, FMI 2.0 and FMI
+//!   3.0, each with its state table, and [`export_fmi2!`], [`export_fmi3!`].
 //!
 //! Frames, motor numbering and units are in `docs/conventions.md`, the
 //! variables an importer sees in `docs/interface.md`.
@@ -33,7 +35,11 @@
 
 pub mod control;
 #[allow(unsafe_code)]
+pub mod fmi;
+#[allow(unsafe_code)]
 pub mod fmi2;
+#[allow(unsafe_code)]
+pub mod fmi3;
 pub mod fmus;
 pub mod model;
 pub mod simulator;

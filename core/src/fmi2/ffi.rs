@@ -3,134 +3,43 @@
 
 #![allow(non_snake_case)]
 
-use std::ffi::{c_char, CStr};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ffi::c_char;
 
-use super::fmu_state::FmuState;
-use super::fmu_state::SerializableModel;
-use super::instance::{CallResult, Failure, Instance};
-use super::logger::{Category, Logger};
-use super::shared::SharedTable;
-use super::states::{Call, Interface, State};
-use super::types::fmi2Status::*;
+use super::states::Call;
 use super::types::*;
+use crate::fmi::c_args::{out, slice, slice_mut, string};
+use crate::fmi::c_calls;
+use crate::fmi::fmu_state::SerializableModel;
+use crate::fmi::guard::guard;
+use crate::fmi::instance::{error, CallResult, Failure, Instance};
+use crate::fmi::logger::Logger;
+use crate::fmi::states::Interface;
+use crate::fmi::status::Status;
 use crate::variables::{Access, BaseType, FmuModel};
 
-fn error(message: impl Into<String>) -> Failure {
-    Failure {
-        status: fmi2Error,
-        message: message.into(),
-    }
-}
-
-/// Runs `body` on the instance behind `c` if `call` is legal in its state,
-/// logs a failure as "fmi2Xxx: reason", and turns a panic into fmi2Fatal.
-///
-/// # Safety
-/// As [`guard`].
-unsafe fn with_instance<M: FmuModel>(
-    c: fmi2Component,
-    call: Call,
-    body: impl FnOnce(&mut Instance<M>) -> CallResult,
-) -> fmi2Status {
-    guard::<M>(c, call, body)
-}
-
-/// [`with_instance`] for any model (the tests use one that panics).
+/// Runs `body` on the instance behind `c` in the shared guard (state check,
+/// failure logged as "fmi2Xxx: reason", panic turned into fmi2Fatal).
 ///
 /// # Safety
 /// `c` must be NULL or a component that fmi2Instantiate of this library
 /// returned for model `M` and that has not been freed, used by one thread at
 /// a time (the standard's contract for every function taking a component).
-pub(crate) unsafe fn guard<M: FmuModel>(
+#[inline]
+unsafe fn with_instance<M: FmuModel>(
     c: fmi2Component,
     call: Call,
     body: impl FnOnce(&mut Instance<M>) -> CallResult,
 ) -> fmi2Status {
-    let p = c as *mut Instance<M>;
-    if p.is_null() {
-        return fmi2Error;
-    }
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: a non-null component is one this library returned from
-        // fmi2Instantiate and has not freed (the caller's contract).
-        let instance = unsafe { &mut *p };
-        instance.check_state(call)?;
-        body(instance)
-    }));
-    // SAFETY: as above; the closure's borrow has ended, also after a panic.
-    let instance = &mut *p;
-    match outcome {
-        Ok(Ok(status)) => status,
-        Ok(Err(failure)) => {
-            instance
-                .logger
-                .log(failure.status, &format!("{}: {}", call.name(), failure.message));
-            failure.status
-        }
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
-            instance.state = State::Fatal;
-            instance.logger.log(
-                fmi2Fatal,
-                &format!("{}: internal error (panic: {what})", call.name()),
-            );
-            fmi2Fatal
-        }
-    }
+    guard::<M, Call>(c, call, body).into()
 }
 
-/// A C array argument as a slice; NULL is accepted only for an empty array.
-///
-/// # Safety
-/// A non-null `ptr` must point to `n` valid elements.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
-    if n == 0 {
-        return Ok(&[]);
+/// An fmi2Boolean.
+fn boolean(b: bool) -> fmi2Boolean {
+    if b {
+        FMI2_TRUE
+    } else {
+        FMI2_FALSE
     }
-    if ptr.is_null() {
-        return Err(error(format!("{what} is NULL but its length is {n}")));
-    }
-    Ok(std::slice::from_raw_parts(ptr, n))
-}
-
-/// Mutable counterpart of [`slice`].
-///
-/// # Safety
-/// A non-null `ptr` must point to `n` valid, writable elements.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Failure> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    if ptr.is_null() {
-        return Err(error(format!("{what} is NULL but its length is {n}")));
-    }
-    Ok(std::slice::from_raw_parts_mut(ptr, n))
-}
-
-/// A C string argument; NULL is an error.
-///
-/// # Safety
-/// A non-null `ptr` must point to a NUL-terminated string.
-unsafe fn string<'a>(ptr: *const c_char, what: &str) -> Result<&'a str, Failure> {
-    if ptr.is_null() {
-        return Err(error(format!("{what} is NULL")));
-    }
-    CStr::from_ptr(ptr)
-        .to_str()
-        .map_err(|_| error(format!("{what} is not valid UTF-8")))
-}
-
-/// A non-null out-pointer.
-///
-/// # Safety
-/// A non-null `ptr` must be valid for writes.
-unsafe fn out<'a, T>(ptr: *mut T, what: &str) -> Result<&'a mut T, Failure> {
-    ptr.as_mut().ok_or_else(|| error(format!("{what} is NULL")))
 }
 
 // ---------------------------------------------------------------- common
@@ -165,60 +74,29 @@ pub unsafe fn fmi2Instantiate<M: SerializableModel>(
     if functions.logger.is_none() {
         return std::ptr::null_mut();
     }
-    let built = catch_unwind(AssertUnwindSafe(|| {
-        let name = string(instanceName, "instanceName").unwrap_or("");
-        let logger = Logger::new(
+    let interface = match fmuType {
+        FMI2_CO_SIMULATION => Interface::CoSimulation,
+        FMI2_MODEL_EXCHANGE => Interface::ModelExchange,
+        other => {
+            let name = string(instanceName, "instanceName").unwrap_or("");
+            let logger = Logger::new(functions.logger, functions.componentEnvironment, name, false);
+            logger.log(
+                Status::Error,
+                &format!(
+                    "fmi2Instantiate: fmuType = {other} is neither fmi2ModelExchange nor fmi2CoSimulation"
+                ),
+            );
+            return std::ptr::null_mut();
+        }
+    };
+    c_calls::instantiate::<M>("fmi2Instantiate", instanceName, interface, fmuGUID, |name| {
+        Logger::new(
             functions.logger,
             functions.componentEnvironment,
             name,
             loggingOn != FMI2_FALSE,
-        );
-        let fail = |reason: String| {
-            logger.log(fmi2Error, &format!("fmi2Instantiate: {reason}"));
-            None
-        };
-        if name.is_empty() {
-            return fail("instanceName is NULL or empty".into());
-        }
-        let offered = M::INFO.interfaces;
-        let interface = match fmuType {
-            FMI2_CO_SIMULATION if offered.co_simulation() => Interface::CoSimulation,
-            FMI2_MODEL_EXCHANGE if offered.model_exchange() => Interface::ModelExchange,
-            FMI2_CO_SIMULATION | FMI2_MODEL_EXCHANGE => {
-                return fail(format!(
-                    "fmuType = {fmuType}: this FMU offers {}",
-                    if offered.co_simulation() {
-                        "Co-Simulation only"
-                    } else {
-                        "Model Exchange only"
-                    }
-                ))
-            }
-            other => {
-                return fail(format!(
-                    "fmuType = {other} is neither fmi2ModelExchange nor fmi2CoSimulation"
-                ))
-            }
-        };
-        let table = SharedTable::<M>::acquire();
-        let expected = &table.guid;
-        match string(fmuGUID, "fmuGUID") {
-            Ok(given) if given == expected => {}
-            Ok(given) => return fail(format!("fmuGUID {given} does not match this binary's {expected}")),
-            Err(e) => return fail(e.message),
-        }
-        let instance = Box::new(Instance::<M>::with_table(interface, logger, table));
-        instance.logger.log_in(
-            Category::Events,
-            fmi2OK,
-            &format!("fmi2Instantiate: instantiated {name}"),
-        );
-        Some(instance)
-    }));
-    match built {
-        Ok(Some(instance)) => Box::into_raw(instance) as fmi2Component,
-        _ => std::ptr::null_mut(),
-    }
+        )
+    })
 }
 
 /// fmi2FreeInstance. Also frees an instance in state Fatal: its memory is
@@ -227,9 +105,7 @@ pub unsafe fn fmi2Instantiate<M: SerializableModel>(
 /// # Safety
 /// `c` must be NULL or an instance from fmi2Instantiate, not yet freed.
 pub unsafe fn fmi2FreeInstance<M: SerializableModel>(c: fmi2Component) {
-    if !c.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(Box::from_raw(c as *mut Instance<M>))));
-    }
+    c_calls::free_instance::<M>(c)
 }
 
 /// fmi2SetDebugLogging: with no categories, switches debug messages
@@ -244,28 +120,7 @@ pub unsafe fn fmi2SetDebugLogging<M: SerializableModel>(
     categories: *const fmi2String,
 ) -> fmi2Status {
     with_instance::<M>(c, Call::SetDebugLogging, |inst| {
-        let on = loggingOn != FMI2_FALSE;
-        if nCategories == 0 {
-            inst.logger.set_debug_logging(on);
-            return Ok(fmi2OK);
-        }
-        let names = slice(categories, nCategories, "categories")?;
-        let mut found = Vec::with_capacity(names.len());
-        for &name in names {
-            let name = string(name, "category name")?;
-            let category = Category::from_name(name).ok_or_else(|| {
-                let known: Vec<_> = Category::ALL.iter().map(|c| c.name()).collect();
-                error(format!(
-                    "unknown log category '{name}' (known: {})",
-                    known.join(", ")
-                ))
-            })?;
-            found.push(category);
-        }
-        for category in found {
-            inst.logger.set_category(category, on);
-        }
-        Ok(fmi2OK)
+        c_calls::set_debug_logging(inst, loggingOn != FMI2_FALSE, nCategories, categories)
     })
 }
 
@@ -419,7 +274,7 @@ pub unsafe fn fmi2GetBoolean<M: SerializableModel>(
         BaseType::Boolean,
         (vr, nvr, value),
         |access, model| match access {
-            Access::Boolean { get, .. } => Some(if get(model) { FMI2_TRUE } else { FMI2_FALSE }),
+            Access::Boolean { get, .. } => Some(boolean(get(model))),
             _ => None,
         },
     )
@@ -512,7 +367,7 @@ pub unsafe fn fmi2GetString<M: SerializableModel>(
         slice_mut(value, nvr, "value")?;
         match vrs.first() {
             Some(vr) => Err(error(format!("unknown String value reference {vr}"))),
-            None => Ok(fmi2OK),
+            None => Ok(Status::OK),
         }
     })
 }
@@ -532,31 +387,12 @@ pub unsafe fn fmi2SetString<M: SerializableModel>(
         slice(value, nvr, "value")?;
         match vrs.first() {
             Some(vr) => Err(error(format!("unknown String value reference {vr}"))),
-            None => Ok(fmi2OK),
+            None => Ok(Status::OK),
         }
     })
 }
 
 // ---------------------------------------------------------------- FMU state
-
-/// The snapshot behind an fmi2FMUstate; NULL is an error.
-///
-/// # Safety
-/// A non-null `state` must come from fmi2GetFMUstate or fmi2DeSerializeFMUstate
-/// of this library and not have been freed (the standard's contract).
-unsafe fn saved<'a, M: SerializableModel>(state: fmi2FMUstate) -> Result<&'a FmuState<M>, Failure> {
-    (state as *const FmuState<M>)
-        .as_ref()
-        .ok_or_else(|| error("FMUstate is NULL"))
-}
-
-/// The snapshot already in an out-argument, to be overwritten in place; None if NULL.
-///
-/// # Safety
-/// As for [`saved`].
-unsafe fn existing<'a, M: SerializableModel>(state: fmi2FMUstate) -> Option<&'a mut FmuState<M>> {
-    (state as *mut FmuState<M>).as_mut()
-}
 
 /// fmi2GetFMUstate: saves everything that changes during a run. If
 /// `*FMUstate` is a snapshot already, it is overwritten in place (the same
@@ -570,12 +406,7 @@ pub unsafe fn fmi2GetFMUstate<M: SerializableModel>(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     with_instance::<M>(c, Call::GetFMUstate, |inst| {
-        let slot = out(FMUstate, "FMUstate")?;
-        match existing(*slot) {
-            Some(target) => inst.get_fmu_state_into(target),
-            None => *slot = Box::into_raw(inst.get_fmu_state()) as fmi2FMUstate,
-        }
-        Ok(fmi2OK)
+        c_calls::get_fmu_state(inst, FMUstate)
     })
 }
 
@@ -585,7 +416,9 @@ pub unsafe fn fmi2GetFMUstate<M: SerializableModel>(
 /// # Safety
 /// `FMUstate` must be NULL or a snapshot of this library not yet freed.
 pub unsafe fn fmi2SetFMUstate<M: SerializableModel>(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    with_instance::<M>(c, Call::SetFMUstate, |inst| inst.set_fmu_state(saved(FMUstate)?))
+    with_instance::<M>(c, Call::SetFMUstate, |inst| {
+        c_calls::set_fmu_state(inst, FMUstate)
+    })
 }
 
 /// fmi2FreeFMUstate: releases a snapshot and writes NULL back; a NULL
@@ -599,13 +432,7 @@ pub unsafe fn fmi2FreeFMUstate<M: SerializableModel>(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     with_instance::<M>(c, Call::FreeFMUstate, |inst| {
-        let slot = out(FMUstate, "FMUstate")?;
-        if slot.is_null() {
-            return Ok(fmi2OK);
-        }
-        let snapshot = Box::from_raw(*slot as *mut FmuState<M>);
-        *slot = std::ptr::null_mut();
-        inst.free_fmu_state(snapshot)
+        c_calls::free_fmu_state(inst, FMUstate)
     })
 }
 
@@ -620,10 +447,7 @@ pub unsafe fn fmi2SerializedFMUstateSize<M: SerializableModel>(
     size: *mut usize,
 ) -> fmi2Status {
     with_instance::<M>(c, Call::SerializedFMUstateSize, |inst| {
-        let snapshot = saved(FMUstate)?;
-        let size = out(size, "size")?;
-        *size = inst.serialized_fmu_state_size(snapshot)?;
-        Ok(fmi2OK)
+        c_calls::serialized_fmu_state_size(inst, FMUstate, size)
     })
 }
 
@@ -640,9 +464,7 @@ pub unsafe fn fmi2SerializeFMUstate<M: SerializableModel>(
     size: usize,
 ) -> fmi2Status {
     with_instance::<M>(c, Call::SerializeFMUstate, |inst| {
-        let snapshot = saved(FMUstate)?;
-        let bytes = slice_mut(serializedState as *mut u8, size, "serializedState")?;
-        inst.serialize_fmu_state(snapshot, bytes)
+        c_calls::serialize_fmu_state(inst, FMUstate, serializedState as *mut u8, size)
     })
 }
 
@@ -662,14 +484,7 @@ pub unsafe fn fmi2DeSerializeFMUstate<M: SerializableModel>(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     with_instance::<M>(c, Call::DeSerializeFMUstate, |inst| {
-        let bytes = slice(serializedState as *const u8, size, "serializedState")?;
-        let slot = out(FMUstate, "FMUstate")?;
-        let decoded = inst.deserialize_fmu_state(bytes)?;
-        match existing(*slot) {
-            Some(target) => *target = *decoded,
-            None => *slot = Box::into_raw(decoded) as fmi2FMUstate,
-        }
-        Ok(fmi2OK)
+        c_calls::deserialize_fmu_state(inst, serializedState as *const u8, size, FMUstate)
     })
 }
 
@@ -757,12 +572,12 @@ pub unsafe fn fmi2DoStep<M: SerializableModel>(
 /// # Safety
 /// `c` must be NULL or a live component of this library (see the standard).
 pub unsafe fn fmi2CancelStep<M: SerializableModel>(c: fmi2Component) -> fmi2Status {
-    with_instance::<M>(c, Call::CancelStep, |_| Ok(fmi2OK))
+    with_instance::<M>(c, Call::CancelStep, |_| Ok(Status::OK))
 }
 
 fn status_kind_not_provided(kind: fmi2StatusKind, what: &str) -> CallResult {
     Err(Failure {
-        status: fmi2Discard,
+        status: Status::Discard,
         message: format!("status kind {kind} has no {what} value here (steps are never asynchronous)"),
     })
 }
@@ -797,7 +612,7 @@ pub unsafe fn fmi2GetRealStatus<M: SerializableModel>(
             return status_kind_not_provided(s, "Real");
         }
         *value = inst.time();
-        Ok(fmi2OK)
+        Ok(Status::OK)
     })
 }
 
@@ -831,7 +646,7 @@ pub unsafe fn fmi2GetBooleanStatus<M: SerializableModel>(
             return status_kind_not_provided(s, "Boolean");
         }
         *value = FMI2_FALSE;
-        Ok(fmi2OK)
+        Ok(Status::OK)
     })
 }
 
@@ -869,7 +684,17 @@ pub unsafe fn fmi2NewDiscreteStates<M: SerializableModel>(
     fmi2eventInfo: *mut fmi2EventInfo,
 ) -> fmi2Status {
     with_instance::<M>(c, Call::NewDiscreteStates, |inst| {
-        inst.new_discrete_states(out(fmi2eventInfo, "eventInfo")?)
+        let info = out(fmi2eventInfo, "eventInfo")?;
+        let update = inst.update_discrete_states()?;
+        *info = fmi2EventInfo {
+            newDiscreteStatesNeeded: FMI2_FALSE,
+            terminateSimulation: FMI2_FALSE,
+            nominalsOfContinuousStatesChanged: FMI2_FALSE,
+            valuesOfContinuousStatesChanged: boolean(update.states_changed),
+            nextEventTimeDefined: boolean(update.next_event_time.is_some()),
+            nextEventTime: update.next_event_time.unwrap_or(0.0),
+        };
+        Ok(Status::OK)
     })
 }
 
@@ -896,7 +721,9 @@ pub unsafe fn fmi2CompletedIntegratorStep<M: SerializableModel>(
     with_instance::<M>(c, Call::CompletedIntegratorStep, |inst| {
         let enter = out(enterEventMode, "enterEventMode")?;
         let terminate = out(terminateSimulation, "terminateSimulation")?;
-        inst.completed_integrator_step(enter, terminate)
+        *enter = boolean(inst.completed_integrator_step()?);
+        *terminate = FMI2_FALSE;
+        Ok(Status::OK)
     })
 }
 

@@ -1,86 +1,11 @@
 //! The standard's state machine (FMI 2.0, sections 3.2.3 and 4.2.4) as data:
 //! which call is legal in which state, in one place.
 
-use serde::{Deserialize, Serialize};
-
-/// The FMI interface kind an instance was created for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Interface {
-    /// Model Exchange.
-    ModelExchange,
-    /// Co-Simulation.
-    CoSimulation,
-}
-
-/// States of an instance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum State {
-    /// After fmi2Instantiate or fmi2Reset.
-    Instantiated,
-    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
-    InitializationMode,
-    /// Model Exchange: event mode.
-    EventMode,
-    /// Model Exchange: continuous-time mode.
-    ContinuousTimeMode,
-    /// Co-Simulation: ready for the next step.
-    StepComplete,
-    /// Co-Simulation: after a step returned fmi2Discard.
-    StepFailed,
-    /// Co-Simulation: after fmi2CancelStep.
-    StepCanceled,
-    /// After fmi2Terminate.
-    Terminated,
-    /// After a call returned fmi2Error that left the instance unusable.
-    Error,
-    /// After fmi2Fatal: nothing but freeing is allowed (and even that is not).
-    Fatal,
-}
-
-impl State {
-    /// The state's name as the standard writes it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Instantiated => "Instantiated",
-            Self::InitializationMode => "InitializationMode",
-            Self::EventMode => "EventMode",
-            Self::ContinuousTimeMode => "ContinuousTimeMode",
-            Self::StepComplete => "StepComplete",
-            Self::StepFailed => "StepFailed",
-            Self::StepCanceled => "StepCanceled",
-            Self::Terminated => "Terminated",
-            Self::Error => "Error",
-            Self::Fatal => "Fatal",
-        }
-    }
-
-    const fn bit(self) -> u16 {
-        1 << self as u16
-    }
-}
-
-/// Declares [`Call`] and its names from one list.
-macro_rules! calls {
-    ($($call:ident),* $(,)?) => {
-        /// Every FMI function that takes an instance.
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        #[allow(missing_docs)]
-        pub enum Call {
-            $($call),*
-        }
-
-        impl Call {
-            /// The exported function's name, for messages.
-            pub fn name(self) -> &'static str {
-                match self {
-                    $(Self::$call => concat!("fmi2", stringify!($call)),)*
-                }
-            }
-        }
-    };
-}
+use crate::fmi::states::{calls, mask, CallTable, Version};
+pub use crate::fmi::states::{Interface, State};
 
 calls!(
+    "fmi2",
     SetDebugLogging,
     FreeInstance,
     SetupExperiment,
@@ -125,16 +50,6 @@ calls!(
 );
 
 use State::*;
-
-const fn mask(states: &[State]) -> u16 {
-    let mut m = 0;
-    let mut i = 0;
-    while i < states.len() {
-        m |= states[i].bit();
-        i += 1;
-    }
-    m
-}
 
 const ALL_BUT_FATAL: u16 = mask(&[
     Instantiated,
@@ -250,7 +165,7 @@ impl Call {
     }
 
     /// The interface a call belongs to; None for the common functions.
-    pub fn interface(self) -> Option<Interface> {
+    fn interface_of(self) -> Option<Interface> {
         match self {
             Self::SetRealInputDerivatives
             | Self::GetRealOutputDerivatives
@@ -274,11 +189,23 @@ impl Call {
             _ => None,
         }
     }
+}
 
-    /// Whether the call is legal in `state`. Inlined, so that a call known
-    /// where it is checked (each fmi2 function's own) tests a constant mask.
+impl CallTable for Call {
+    const VERSION: Version = Version::Fmi2;
+
+    fn name(self) -> &'static str {
+        self.function_name()
+    }
+
+    fn interface(self) -> Option<Interface> {
+        self.interface_of()
+    }
+
+    /// Inlined, so that a call known where it is checked (each fmi2
+    /// function's own) tests a constant mask.
     #[inline]
-    pub fn is_legal_in(self, state: State) -> bool {
+    fn is_legal_in(self, state: State) -> bool {
         self.legal_states() & state.bit() != 0
     }
 }

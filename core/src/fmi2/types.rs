@@ -4,6 +4,8 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
+use crate::fmi::status::Status;
+
 /// fmi2Component: pointer to an instance.
 pub type fmi2Component = *mut c_void;
 /// fmi2ComponentEnvironment: the importer's pointer, passed back to the logger.
@@ -45,6 +47,19 @@ pub enum fmi2Status {
     fmi2Fatal = 4,
     /// An asynchronous step is running (never returned: no async steps).
     fmi2Pending = 5,
+}
+
+impl From<Status> for fmi2Status {
+    #[inline]
+    fn from(status: Status) -> Self {
+        match status {
+            Status::OK => Self::fmi2OK,
+            Status::Warning => Self::fmi2Warning,
+            Status::Discard => Self::fmi2Discard,
+            Status::Error => Self::fmi2Error,
+            Status::Fatal => Self::fmi2Fatal,
+        }
+    }
 }
 
 /// fmi2Type, passed as a C int so that an out-of-range value is not UB.

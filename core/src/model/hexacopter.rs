@@ -237,6 +237,15 @@ impl Hexacopter {
                     self.state = rk4_step(&self.state, h, |s| {
                         vehicle.derivative(s, command, surroundings, false)
                     });
+                    // A motor spinning down to a command >= 0 never reverses, but
+                    // RK4 overshoots the lag's exponential once h > 1.6 tau (its
+                    // amplification factor turns negative): keep the speed at the
+                    // physical bound, as the attitude is kept on the unit sphere.
+                    for w in &mut self.state.rotors {
+                        if *w < 0.0 {
+                            *w = 0.0;
+                        }
+                    }
                 }
                 Rhs::HeldWithExtras => {
                     self.state.body = rk4_step(&self.state.body, h, |s| {

@@ -6,3 +6,4 @@
 #![allow(non_snake_case)]
 
 hexacopter_core::export_fmi2!(hexacopter_core::fmus::wind::WindField);
+hexacopter_core::export_fmi3!(hexacopter_core::fmus::wind::WindField);

@@ -123,9 +123,20 @@ impl SerializableModel for Simulator {
         if !(max_step.is_finite() && max_step > 0.0) {
             return Err(format!("the plant's integration step {max_step} is not positive"));
         }
-        let speeds = plant.rotor_speeds().iter().chain(&self.control().rotor_speeds);
-        if let Some(w) = speeds.copied().find(|w| !(w.is_finite() && *w >= 0.0)) {
-            return Err(format!("rotor speed {w} is not finite and >= 0"));
+        // The rotor states may be below 0 where a Model Exchange integrator
+        // put them (fmi2SetContinuousStates takes any finite state): they
+        // load again. The controller's commands never are.
+        if let Some(w) = plant.rotor_speeds().iter().copied().find(|w| !w.is_finite()) {
+            return Err(format!("rotor speed {w} is not finite"));
+        }
+        if let Some(w) = self
+            .control()
+            .rotor_speeds
+            .iter()
+            .copied()
+            .find(|w| !(w.is_finite() && *w >= 0.0))
+        {
+            return Err(format!("rotor speed command {w} is not finite and >= 0"));
         }
         Ok(())
     }

@@ -1,15 +1,10 @@
-//! fmi2GetDirectionalDerivative: exact, through the model's linearization.
+//! Directional (fmi2/fmi3GetDirectionalDerivative) and adjoint
+//! (fmi3GetAdjointDerivative) derivatives: exact, through the model's
+//! linearization.
 
-use super::instance::{CallResult, Failure, Instance};
-use super::types::fmi2Status::{fmi2Error, fmi2OK};
+use super::instance::{error, CallResult, Instance};
+use super::status::Status;
 use crate::variables::{BaseType, FmuModel, Slot};
-
-fn error(message: String) -> Failure {
-    Failure {
-        status: fmi2Error,
-        message,
-    }
-}
 
 impl<M: FmuModel> Instance<M> {
     /// Seeds `dv_known` on the states and inputs `known`, and writes the
@@ -64,6 +59,33 @@ impl<M: FmuModel> Instance<M> {
                 Slot::Input(_) => unreachable!("refused above"),
             };
         }
-        Ok(fmi2OK)
+        Ok(Status::OK)
+    }
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// Adjoint derivatives (fmi3GetAdjointDerivative): with `seed` on the
+    /// unknowns, writes into `sensitivity` the seed times the Jacobian of
+    /// `unknown` with respect to `known`, one column of it (one exact
+    /// directional derivative) per known.
+    pub fn get_adjoint_derivative(
+        &mut self,
+        unknown: &[u32],
+        known: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> CallResult {
+        for (&vr, &s) in unknown.iter().zip(seed) {
+            if !s.is_finite() {
+                let v = self.find(BaseType::Real, vr)?;
+                return Err(error(format!("seed of {} = {s} is not finite", v.name)));
+            }
+        }
+        let mut column = vec![0.0; unknown.len()];
+        for (&vr, out) in known.iter().zip(sensitivity.iter_mut()) {
+            self.get_directional_derivative(unknown, &[vr], &[1.0], &mut column)?;
+            *out = column.iter().zip(seed).map(|(d, s)| d * s).sum();
+        }
+        Ok(Status::OK)
     }
 }

@@ -1,16 +1,9 @@
 //! Input and output derivatives of Co-Simulation (`canInterpolateInputs`,
 //! `maxOutputDerivativeOrder="1"`).
 
-use super::instance::{CallResult, Failure, Instance};
-use super::types::fmi2Status::{fmi2Error, fmi2OK};
+use super::instance::{error, CallResult, Failure, Instance};
+use super::status::Status;
 use crate::variables::{Access, BaseType, Causality, FmuModel};
-
-fn error(message: String) -> Failure {
-    Failure {
-        status: fmi2Error,
-        message,
-    }
-}
 
 fn check_order(name: &str, order: i32) -> Result<(), Failure> {
     if order == 1 {
@@ -42,7 +35,7 @@ impl<M: FmuModel> Instance<M> {
         for (set_slope, value) in slopes {
             set_slope(&mut self.model, value);
         }
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// fmi2GetRealOutputDerivatives: the first derivative of each output that
@@ -63,6 +56,6 @@ impl<M: FmuModel> Instance<M> {
             };
             *value = get(&self.model);
         }
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 }

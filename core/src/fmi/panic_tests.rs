@@ -3,12 +3,14 @@
 
 use std::ffi::{c_char, c_void, CStr};
 
-use super::ffi::guard;
+use super::guard::guard;
 use super::instance::Instance;
 use super::logger::Logger;
-use super::states::{Call, Interface, State};
-use super::types::fmi2Status::{self, fmi2Fatal};
-use super::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2String};
+use super::states::{Interface, State};
+use super::status::Status;
+use crate::fmi2::states::Call;
+use crate::fmi2::types::fmi2Status::{self, fmi2Fatal};
+use crate::fmi2::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2String};
 use crate::variables::{FmuModel, Variable};
 
 /// A model whose every step panics.
@@ -87,9 +89,9 @@ fn a_panic_becomes_fatal_and_is_logged() {
 
     // SAFETY: `c` points to `instance`, alive for the whole test, used by this thread only.
     let status = std::panic::catch_unwind(|| unsafe {
-        guard::<Panicking>(c, Call::DoStep, |inst| inst.do_step(0.0, 0.1))
+        guard::<Panicking, Call>(c, Call::DoStep, |inst| inst.do_step(0.0, 0.1))
     });
-    assert_eq!(status.ok(), Some(fmi2Fatal), "the panic must not escape");
+    assert_eq!(status.ok(), Some(Status::Fatal), "the panic must not escape");
     assert_eq!(instance.state, State::Fatal);
     assert_eq!(log.len(), 1);
     assert_eq!(log[0].0, fmi2Fatal);
@@ -103,7 +105,7 @@ fn a_panic_becomes_fatal_and_is_logged() {
     // Nothing but freeing is allowed afterwards.
     assert_eq!(
         // SAFETY: as above.
-        unsafe { guard::<Panicking>(c, Call::DoStep, |inst| inst.do_step(0.0, 0.1)) },
-        fmi2Status::fmi2Error
+        unsafe { guard::<Panicking, Call>(c, Call::DoStep, |inst| inst.do_step(0.0, 0.1)) },
+        Status::Error
     );
 }

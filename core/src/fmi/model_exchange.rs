@@ -2,17 +2,20 @@
 //! continuous states; the instance answers derivatives, event indicators and
 //! event iterations.
 
-use super::instance::{CallResult, Failure, Instance};
+use super::instance::{error, CallResult, Failure, Instance};
 use super::states::State;
-use super::types::fmi2Status::fmi2OK;
-use super::types::{fmi2EventInfo, FMI2_FALSE, FMI2_TRUE};
+use super::status::Status;
 use crate::variables::FmuModel;
 
-fn error(message: String) -> Failure {
-    Failure {
-        status: super::types::fmi2Status::fmi2Error,
-        message,
-    }
+/// What an event iteration found (fmi2NewDiscreteStates,
+/// fmi3UpdateDiscreteStates). The model never needs a second iteration,
+/// never changes its nominals and never asks to terminate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiscreteUpdate {
+    /// The continuous states changed at the event.
+    pub states_changed: bool,
+    /// The time of the next time event (s), if one is scheduled.
+    pub next_event_time: Option<f64>,
 }
 
 fn check_length(what: &str, given: usize, expected: usize) -> Result<(), Failure> {
@@ -23,50 +26,33 @@ fn check_length(what: &str, given: usize, expected: usize) -> Result<(), Failure
     }
 }
 
-fn flag(b: bool) -> i32 {
-    if b {
-        FMI2_TRUE
-    } else {
-        FMI2_FALSE
-    }
-}
-
 impl<M: FmuModel> Instance<M> {
     /// fmi2EnterEventMode.
     pub fn enter_event_mode(&mut self) -> CallResult {
         self.state = State::EventMode;
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
-    /// fmi2NewDiscreteStates: one event iteration; the model never needs a second.
-    pub fn new_discrete_states(&mut self, info: &mut fmi2EventInfo) -> CallResult {
-        let (states_changed, next_event) = self.model.event_update();
-        *info = fmi2EventInfo {
-            newDiscreteStatesNeeded: FMI2_FALSE,
-            terminateSimulation: FMI2_FALSE,
-            nominalsOfContinuousStatesChanged: FMI2_FALSE,
-            valuesOfContinuousStatesChanged: flag(states_changed),
-            nextEventTimeDefined: flag(next_event.is_some()),
-            nextEventTime: next_event.unwrap_or(0.0),
-        };
-        Ok(fmi2OK)
+    /// fmi2NewDiscreteStates, fmi3UpdateDiscreteStates: one event iteration.
+    pub fn update_discrete_states(&mut self) -> Result<DiscreteUpdate, Failure> {
+        let (states_changed, next_event_time) = self.model.event_update();
+        Ok(DiscreteUpdate {
+            states_changed,
+            next_event_time,
+        })
     }
 
     /// fmi2EnterContinuousTimeMode.
     pub fn enter_continuous_time_mode(&mut self) -> CallResult {
         self.state = State::ContinuousTimeMode;
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
-    /// fmi2CompletedIntegratorStep: no step events, nothing to terminate.
-    pub fn completed_integrator_step(
-        &mut self,
-        enter_event_mode: &mut i32,
-        terminate: &mut i32,
-    ) -> CallResult {
-        *enter_event_mode = FMI2_FALSE;
-        *terminate = FMI2_FALSE;
-        Ok(fmi2OK)
+    /// fmi2CompletedIntegratorStep, fmi3CompletedIntegratorStep: whether to
+    /// enter event mode, which is never needed (no step events; nor does the
+    /// model ask to terminate).
+    pub fn completed_integrator_step(&mut self) -> Result<bool, Failure> {
+        Ok(false)
     }
 
     /// fmi2SetTime.
@@ -75,7 +61,7 @@ impl<M: FmuModel> Instance<M> {
             return Err(error(format!("time = {time} is not finite")));
         }
         self.model.set_time(time);
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// fmi2SetContinuousStates: refuses non-finite states, storing nothing.
@@ -85,34 +71,34 @@ impl<M: FmuModel> Instance<M> {
             return Err(error(format!("state {} = {} is not finite", i, x[i])));
         }
         self.model.set_continuous_states(x).map_err(error)?;
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// fmi2GetDerivatives.
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> CallResult {
         check_length("nx", dx.len(), M::STATE_COUNT)?;
         self.model.derivatives(dx);
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// fmi2GetEventIndicators.
     pub fn get_event_indicators(&mut self, z: &mut [f64]) -> CallResult {
         check_length("ni", z.len(), M::EVENT_INDICATOR_COUNT)?;
         self.model.event_indicators(z);
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// fmi2GetContinuousStates.
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> CallResult {
         check_length("nx", x.len(), M::STATE_COUNT)?;
         self.model.continuous_states(x);
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// fmi2GetNominalsOfContinuousStates.
     pub fn get_nominals(&mut self, x: &mut [f64]) -> CallResult {
         check_length("nx", x.len(), M::STATE_COUNT)?;
         self.model.nominals(x);
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 }

@@ -32,9 +32,9 @@
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use super::instance::{CallResult, Failure, Instance};
-use super::states::{Call, Interface, State};
-use super::types::fmi2Status::*;
+use super::instance::{error, CallResult, Failure, Instance};
+use super::states::{Interface, State};
+use super::status::Status;
 use crate::variables::{Access, FmuModel};
 
 /// First bytes of every serialized FMU state.
@@ -48,13 +48,6 @@ pub const CHECKSUM_LEN: usize = 8;
 /// Longest GUID accepted when reading (a GUID is 38 bytes; this only bounds
 /// what a corrupted length field can make the reader consider).
 const MAX_GUID_LEN: usize = 1024;
-
-fn error(message: impl Into<String>) -> Failure {
-    Failure {
-        status: fmi2Error,
-        message: message.into(),
-    }
-}
 
 /// A model whose whole state can be written as bytes and read back.
 pub trait SerializableModel: FmuModel + Serialize + DeserializeOwned {
@@ -140,12 +133,12 @@ fn array<const N: usize>(bytes: &[u8], offset: usize) -> [u8; N] {
 }
 
 impl<M: SerializableModel> Instance<M> {
-    /// fmi2GetFMUstate into new memory.
+    /// GetFMUState into new memory.
     pub fn get_fmu_state(&self) -> Box<FmuState<M>> {
         Box::new(self.snapshot())
     }
 
-    /// fmi2GetFMUstate into the memory of an earlier snapshot, overwritten in place.
+    /// GetFMUState into the memory of an earlier snapshot, overwritten in place.
     pub fn get_fmu_state_into(&self, target: &mut FmuState<M>) {
         *target = self.snapshot();
     }
@@ -159,6 +152,9 @@ impl<M: SerializableModel> Instance<M> {
             state,
             interface,
             logger: _,
+            // Like the logger, the version belongs to the instance: the states
+            // and the model are the same in both.
+            version: _,
             start_time,
             stop_time,
             parameters_changed,
@@ -173,7 +169,7 @@ impl<M: SerializableModel> Instance<M> {
         }
     }
 
-    /// fmi2SetFMUstate: the instance becomes exactly what it was when `saved`
+    /// SetFMUState: the instance becomes exactly what it was when `saved`
     /// was taken (by this instance or another of the same FMU and interface kind).
     pub fn set_fmu_state(&mut self, saved: &FmuState<M>) -> CallResult {
         let FmuState {
@@ -195,14 +191,13 @@ impl<M: SerializableModel> Instance<M> {
         self.start_time = *start_time;
         self.stop_time = *stop_time;
         self.parameters_changed = *parameters_changed;
-        self.log_event(Call::SetFMUstate, "state restored");
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
-    /// fmi2FreeFMUstate: releases a snapshot.
+    /// FreeFMUState: releases a snapshot.
     pub fn free_fmu_state(&self, saved: Box<FmuState<M>>) -> CallResult {
         drop(saved);
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     fn encode(&self, saved: &FmuState<M>) -> Result<Vec<u8>, Failure> {
@@ -241,7 +236,7 @@ impl<M: SerializableModel> Instance<M> {
             )));
         };
         target.copy_from_slice(&encoded);
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// fmi2DeSerializeFMUstate: reads a snapshot written by

@@ -1,28 +1,30 @@
 //! One FMU instance: the model, the FMI state, the logger, and the checks the
 //! standard asks for. Safe Rust: the C pointers were turned into slices and
-//! strings by `ffi` before anything here runs.
+//! strings by the version's `ffi` before anything here runs; the standard's
+//! checks common to FMI 2.0 and 3.0 are here, once.
 
 use super::logger::{Category, Logger};
 use super::shared::SharedTable;
-use super::states::{Call, Interface, State};
-use super::types::fmi2Status::{self, *};
+use super::states::{CallTable, Interface, State, Version};
+use super::status::Status;
 use crate::variables::{Access, BaseType, Causality, FmuModel, Variability, Variable};
 
 /// A failed call: the status to return and the message to log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Failure {
-    /// fmi2Error, fmi2Discard or fmi2Fatal.
-    pub status: fmi2Status,
+    /// Error, Discard or Fatal.
+    pub status: Status,
     /// Why, naming the variable or argument concerned.
     pub message: String,
 }
 
 /// Result of an instance method: the status of a successful call, or a failure.
-pub type CallResult = Result<fmi2Status, Failure>;
+pub type CallResult = Result<Status, Failure>;
 
-fn error(message: impl Into<String>) -> Failure {
+/// A failure with status Error.
+pub fn error(message: impl Into<String>) -> Failure {
     Failure {
-        status: fmi2Error,
+        status: Status::Error,
         message: message.into(),
     }
 }
@@ -36,32 +38,35 @@ pub struct Instance<M: FmuModel> {
     pub model: M,
     /// The variable table, its lookup and the GUID, shared with the other
     /// instances of the model.
-    pub(super) table: SharedTable<M>,
+    pub(crate) table: SharedTable<M>,
     /// Current state of the standard's state machine.
     pub state: State,
     /// The interface kind.
     pub interface: Interface,
     /// The logger.
     pub logger: Logger,
-    pub(super) start_time: f64,
-    pub(super) stop_time: Option<f64>,
+    /// The FMI version the instance was created through (its logger's).
+    pub version: Version,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
     /// A parameter changed since the model was last initialized.
-    pub(super) parameters_changed: bool,
+    pub(crate) parameters_changed: bool,
 }
 
 impl<M: FmuModel> Instance<M> {
-    /// A new instance in state Instantiated.
+    /// A new instance in state Instantiated, of the version of its logger.
     pub fn new(interface: Interface, logger: Logger) -> Self {
         Self::with_table(interface, logger, SharedTable::acquire())
     }
 
     /// [`Self::new`] with the model's tables already acquired.
-    pub(super) fn with_table(interface: Interface, logger: Logger, table: SharedTable<M>) -> Self {
+    pub(crate) fn with_table(interface: Interface, logger: Logger, table: SharedTable<M>) -> Self {
         Self {
             model: M::default(),
             table,
             state: State::Instantiated,
             interface,
+            version: logger.version(),
             logger,
             start_time: 0.0,
             stop_time: None,
@@ -70,24 +75,31 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Checks that `call` is legal in the current state.
-    pub fn check_state(&self, call: Call) -> Result<(), Failure> {
+    #[inline]
+    pub fn check_state<C: CallTable>(&self, call: C) -> Result<(), Failure> {
         if let Some(interface) = call.interface().filter(|&i| i != self.interface) {
             return Err(error(format!("only for {interface:?} instances")));
         }
         if call.is_legal_in(self.state) {
             Ok(())
         } else {
-            Err(error(format!("not allowed in state {}", self.state.name())))
+            Err(error(format!(
+                "not allowed in state {}",
+                self.version.state_name(self.state)
+            )))
         }
     }
 
     /// Logs a life-cycle message in logEvents.
-    pub fn log_event(&self, call: Call, message: &str) {
-        self.logger
-            .log_in(Category::Events, fmi2OK, &format!("{}: {message}", call.name()));
+    pub fn log_event<C: CallTable>(&self, call: C, message: &str) {
+        self.logger.log_in(
+            Category::Events,
+            Status::OK,
+            &format!("{}: {message}", call.name()),
+        );
     }
 
-    /// fmi2SetupExperiment.
+    /// fmi2SetupExperiment; fmi3EnterInitializationMode's arguments.
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> CallResult {
         let _ = tolerance; // fixed-step RK4: the tolerance does not apply
         if !start.is_finite() {
@@ -100,14 +112,14 @@ impl<M: FmuModel> Instance<M> {
         }
         self.start_time = start;
         self.stop_time = stop;
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
-    /// fmi2EnterInitializationMode.
+    /// fmi2EnterInitializationMode, fmi3EnterInitializationMode.
     pub fn enter_initialization_mode(&mut self) -> CallResult {
         self.state = State::InitializationMode;
         self.parameters_changed = true;
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// fmi2ExitInitializationMode: builds the model from the parameters and
@@ -119,26 +131,26 @@ impl<M: FmuModel> Instance<M> {
             Interface::CoSimulation => State::StepComplete,
             Interface::ModelExchange => State::EventMode,
         };
-        let call = Call::ExitInitializationMode.name();
+        let call = self.version.function("ExitInitializationMode");
         for notice in &notices {
             let message = format!("{call}: {}", notice.message);
             if notice.warning {
-                self.logger.log(fmi2Warning, &message);
+                self.logger.log(Status::Warning, &message);
             } else {
-                self.logger.log_in(Category::Events, fmi2OK, &message);
+                self.logger.log_in(Category::Events, Status::OK, &message);
             }
         }
         Ok(if notices.iter().any(|n| n.warning) {
-            fmi2Warning
+            Status::Warning
         } else {
-            fmi2OK
+            Status::OK
         })
     }
 
     /// fmi2Terminate.
     pub fn terminate(&mut self) -> CallResult {
         self.state = State::Terminated;
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// fmi2Reset: every variable back to its default, as after fmi2Instantiate.
@@ -148,10 +160,10 @@ impl<M: FmuModel> Instance<M> {
         self.start_time = 0.0;
         self.stop_time = None;
         self.parameters_changed = true;
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
-    pub(super) fn find(&self, base: BaseType, vr: u32) -> Result<&Variable<M>, Failure> {
+    pub(crate) fn find(&self, base: BaseType, vr: u32) -> Result<&Variable<M>, Failure> {
         self.table.lookup[base as usize]
             .get(vr as usize)
             .copied()
@@ -184,7 +196,7 @@ impl<M: FmuModel> Instance<M> {
             let v = self.find(base, *vr)?;
             *value = read(&v.access, &self.model).expect("lookup is per base type");
         }
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// Whether `v` may be written in the current state (FMI 2.0 Table in 4.2.4
@@ -201,7 +213,7 @@ impl<M: FmuModel> Instance<M> {
             (Causality::Parameter, _) if v.variability == Variability::Tunable => None,
             (Causality::Parameter, state) => Some(format!(
                 "a fixed parameter, which cannot change in state {}",
-                state.name()
+                self.version.state_name(state)
             )),
         };
         match why {
@@ -211,7 +223,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2SetReal / fmi2SetInteger / fmi2SetBoolean, with `convert` from the
-    /// C value (fmi2Boolean is an int). Every value is checked
+    /// C value (fmi2Boolean is an int, fmi3Boolean a bool). Every value is checked
     /// (known reference, writable now, finite, within min/max) before any is
     /// stored, so a rejected call changes nothing.
     pub fn set<C: Copy, T: Copy + Into<f64> + std::fmt::Display>(
@@ -255,7 +267,7 @@ impl<M: FmuModel> Instance<M> {
             }
             write(&v.access, &mut self.model, value);
         }
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// fmi2DoStep.
@@ -287,7 +299,7 @@ impl<M: FmuModel> Instance<M> {
             self.state = State::Error;
             error(message)
         })?;
-        Ok(fmi2OK)
+        Ok(Status::OK)
     }
 
     /// Time of the last completed step (s).
