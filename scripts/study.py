@@ -1,25 +1,38 @@
 """Monte Carlo studies of the hexacopter FMU on Dask (studies/*.toml): many
-flights of one scenario, each with its own draw of parameters, wind and
-events, in batches on a Dask cluster, into one Parquet table with plots.
+flights of one scenario, or of one coupled system (an SSP: the plant, the
+controller FMU and the wind FMU), each with its own draw of parameters, wind
+and events, in batches on a Dask cluster, into one Parquet table with plots.
 
     python scripts/study.py studies/rotor_loss_dispersion.toml --fmu target/fmu/Hexacopter.fmu
+    python scripts/study.py studies/closed_loop_dispersion.toml       # a system study (--fmu unused)
     python scripts/study.py STUDY --fmu FMU --scheduler tcp://HOST:8786   # an existing cluster
     python scripts/study.py STUDY --fmu FMU --runs 100                    # fewer flights
 
 From Python: `from study import run_study; table = run_study("studies/x.toml", fmu)`.
 
+- A study flies either `scenario = NAME` (scenarios/NAME.toml, the one FMU
+  of --fmu) or `system = NAME` (systems/NAME.ssp, or the path of an .ssp,
+  built by `cargo xtask fmu`; its FMUs are those inside it). In a system
+  study the drawn parameters are named with their component, as
+  "plant.mass" or "controller.Kp_roll"; the SSD's parameter bindings are
+  applied first, then the drawn values; wind_speed and wind_direction set
+  the mean wind of the component that has `mean_wind_speed`; a lost rotor
+  drops `rotor_health[i]` of every component that has it (the plant's
+  physics and the controller's allocation, a perfect fault detection as in
+  a scenario). The FMUs step in a fixed-step Jacobi loop over the SSD's
+  connections, as the masters of scripts/closed_loop.py do (same results
+  as libcosim's), at the SSD's step unless the study gives one.
 - Reproducible: flight i draws its values from a generator seeded by (study
   seed, i), so the table is the same whatever the number of workers or the
   order in which they finish.
-- Each task is a batch of flights; a worker unpacks and instantiates the FMU
-  once and resets it (fmi2Reset) between flights.
+- Each task is a batch of flights; a worker unpacks and instantiates each
+  FMU once and resets it (fmi2Reset) between flights.
 - Nothing is lost: a batch whose worker dies is run again by Dask elsewhere
   (its result does not depend on where it runs); a flight that fails (an FMU
   error, a value out of range) is a row with status "failed" and the message;
   every finished batch is written at once to `parts/`, and a study started
   again skips the batches already written (`--fresh` starts over).
 """
-
 import argparse
 import ctypes
 import math
@@ -30,12 +43,15 @@ import sys
 import tempfile
 import time
 import tomllib
+import xml.etree.ElementTree as ET
+import zipfile
 from dataclasses import dataclass
 
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from closed_loop import SSD, read_system  # noqa: E402
 from scenario import airframe, load  # noqa: E402
 
 RECORDED = ["x", "y", "z", "roll", "pitch", "yaw"]
@@ -47,7 +63,7 @@ METRICS = ["final_position_error", "max_error_after_event", "max_tilt", "settlin
 class Study:
     name: str
     title: str
-    scenario: str
+    scenario: str | None  # the scenario flown, or None for a system study
     airframe: str | None
     runs: int
     seed: int
@@ -57,16 +73,58 @@ class Study:
     samples: dict
     radius: float
     settle_radius: float
+    system: str | None = None  # the path of the SSP flown, or None for a scenario study
+
+
+KINDS = {"scale", "parameter", "wind_speed", "wind_direction", "lost_rotor", "loss_time"}
+DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"), "choice": ("values",),
+                 "integer": ("low", "high")}
+
+
+def system_path(name_or_path):
+    """systems/NAME.ssp for a bare name, else the path given."""
+    path = pathlib.Path(name_or_path)
+    return (path if path.suffix else ROOT / "systems" / f"{name_or_path}.ssp").resolve()
+
+
+def check_samples(path, samples):
+    """Every sample has a known kind and distribution with its keys, so that
+    a mistyped study fails at once rather than in every flight."""
+    for name, s in samples.items():
+        if s.get("kind") not in KINDS:
+            raise ValueError(f"{path}: sample {name}: kind {s.get('kind')!r} is not one of {', '.join(sorted(KINDS))}")
+        keys = DISTRIBUTIONS.get(s.get("distribution"))
+        if keys is None:
+            raise ValueError(f"{path}: sample {name}: unknown distribution {s.get('distribution')!r}")
+        needed = [*keys, *{"scale": ["parameters"], "parameter": ["parameter"]}.get(s["kind"], [])]
+        missing = [k for k in needed if k not in s]
+        if missing:
+            raise ValueError(f"{path}: sample {name}: missing {', '.join(missing)}")
 
 
 def load_study(path):
     data = tomllib.loads(pathlib.Path(path).read_text())
     metrics = data.get("metrics", {})
-    return Study(name=data["name"], title=data["title"], scenario=data["scenario"], airframe=data.get("airframe"),
+    if ("scenario" in data) == ("system" in data):
+        raise ValueError(f"{path}: give either `scenario` or `system`")
+    system, stop_time, step = None, data.get("stop_time"), data.get("communication_step")
+    if "system" in data:
+        if "airframe" in data:
+            raise ValueError(f"{path}: `airframe` is for scenario studies; a system's airframe is in its SSD")
+        system = system_path(data["system"])
+        if not system.is_file():
+            raise FileNotFoundError(f"{path}: {system} missing: run `cargo xtask fmu`")
+        _, _, ssd_step, ssd_stop = read_system(system)  # the system's own step and stop time by default
+        stop_time, step = data.get("stop_time", ssd_stop), data.get("communication_step", ssd_step)
+    elif stop_time is None or step is None:
+        raise ValueError(f"{path}: a scenario study gives `stop_time` and `communication_step`")
+    samples = data.get("samples", {})
+    check_samples(path, samples)
+    return Study(name=data["name"], title=data["title"], scenario=data.get("scenario"), airframe=data.get("airframe"),
                  runs=int(data["runs"]), seed=int(data["seed"]), batch=int(data.get("batch", 20)),
-                 stop_time=float(data["stop_time"]), step=float(data["communication_step"]),
-                 samples=data["samples"], radius=float(metrics.get("radius", 1.0)),
-                 settle_radius=float(metrics.get("settle_radius", 0.1)))
+                 stop_time=float(stop_time), step=float(step),
+                 samples=samples, radius=float(metrics.get("radius", 1.0)),
+                 settle_radius=float(metrics.get("settle_radius", 0.1)), system=str(system) if system else None)
 
 
 def draw(study, index):
@@ -81,6 +139,8 @@ def draw(study, index):
             values[name] = float(rng.normal(s["mean"], s["std"]))
         elif s["distribution"] == "choice":
             values[name] = s["values"][int(rng.integers(len(s["values"])))]
+        elif s["distribution"] == "integer":  # low..high, both included
+            values[name] = int(rng.integers(s["low"], s["high"] + 1))
         else:
             raise ValueError(f"sample {name}: unknown distribution {s['distribution']!r}")
     return values
@@ -114,7 +174,7 @@ def flight_plan(study, values, nominal):
 
 # ---------------------------------------------------------------- the worker side
 
-_FMUS = {}  # per worker process: FMU path -> (slave, variables, nominal start values, its log)
+_FMUS = {}  # per worker process: (FMU path, instance) -> (slave, variables, nominal start values, its log)
 
 # The FMU logs with the format "%s" and the message as its one variadic
 # argument, which on x86-64 arrives as a sixth fixed pointer argument.
@@ -122,17 +182,19 @@ _LOGGER = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int,
                            ctypes.c_char_p)
 
 
-def _slave(fmu_path):
-    """This process's instance of the FMU: unpacked and instantiated once,
-    its error messages kept for the rows of failed flights."""
-    if fmu_path not in _FMUS:
+def _slave(fmu_path, component=None):
+    """This process's instance of the FMU (one per `component` name, for the
+    components of a system): unpacked and instantiated once, its error
+    messages kept for the rows of failed flights."""
+    key = (fmu_path, component)
+    if key not in _FMUS:
         from fmpy import extract, read_model_description
         from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
         md = read_model_description(fmu_path)
         directory = tempfile.mkdtemp(prefix="study-fmu-")
         extract(fmu_path, directory)
         slave = FMU2Slave(guid=md.guid, unzipDirectory=directory, modelIdentifier=md.coSimulation.modelIdentifier,
-                          instanceName=f"study-{os.getpid()}")
+                          instanceName=f"study-{os.getpid()}" if component is None else f"{component}-{os.getpid()}")
         log = []
 
         def logger(env, instance, status, category, fmt, text):
@@ -146,8 +208,8 @@ def _slave(fmu_path):
         variables = {v.name: v for v in md.modelVariables}
         nominal = {v.name: float(v.start) for v in md.modelVariables
                    if v.start is not None and v.type == "Real"}
-        _FMUS[fmu_path] = (slave, variables, nominal, log, callbacks)
-    return _FMUS[fmu_path][:4]
+        _FMUS[key] = (slave, variables, nominal, log, callbacks)
+    return _FMUS[key][:4]
 
 
 def _set(slave, variables, name, value):
@@ -185,49 +247,262 @@ def metrics(study, t, r, event_time, target):
     return out
 
 
+def _row(index, values):
+    """The row of a flight before it flies: failed unless it finishes."""
+    return {"run": index, **values, **{m: math.nan for m in METRICS[:-2]}, "crashed": False, "success": False,
+            "status": "ok", "message": ""}
+
+
 def fly(study, fmu_path, index):
-    """Flight `index`: its row (run, drawn values, metrics, status, message)
-    and the seconds spent inside FMI calls."""
+    """Flight `index` of a scenario or a system: its row (run, drawn values,
+    metrics, status, message) and the seconds spent inside FMI calls."""
     values = draw(study, index)
-    row = {"run": index, **values, **{m: math.nan for m in METRICS[:-2]}, "crashed": False, "success": False,
-           "status": "ok", "message": ""}
-    fmi_seconds = 0.0
-    log = []
+    row = _row(index, values)
+    seconds = 0.0
     try:
-        slave, variables, nominal, log = _slave(fmu_path)
-        log.clear()
-        parameters, events, event_time = flight_plan(study, values, nominal)
-        target = (10.0, 5.0, 5.0)
-        for row_ in events:
-            target = tuple(row_.get(k, target[i]) for i, k in enumerate(("x_ref", "y_ref", "z_ref")))
-        clock = time.perf_counter()
-        slave.reset()
-        slave.setupExperiment(startTime=0.0, stopTime=study.stop_time)
-        for name, value in parameters.items():
-            _set(slave, variables, name, value)
-        slave.enterInitializationMode()
-        slave.exitInitializationMode()
-        fmi_seconds += time.perf_counter() - clock
-        steps = round(study.stop_time / study.step)
-        refs = [variables[n].valueReference for n in RECORDED]
-        out = np.empty((steps, len(RECORDED)))
-        pending = list(events)
-        for k in range(steps):
-            t = k * study.step
-            started = time.perf_counter()
-            while pending and pending[0]["time"] <= t + 1e-9:
-                for name, value in pending.pop(0).items():
-                    if name != "time":
-                        _set(slave, variables, name, value)
-            slave.doStep(currentCommunicationPoint=t, communicationStepSize=study.step)
-            out[k] = slave.getReal(refs)
-            fmi_seconds += time.perf_counter() - started
-        times = (np.arange(steps) + 1) * study.step
+        if study.system is None:
+            times, out, event_time, target, seconds = simulate_scenario(study, fmu_path, values)
+        else:
+            times, out, event_time, target, seconds = simulate_system(study, values)
         row |= metrics(study, times, {n: out[:, i] for i, n in enumerate(RECORDED)}, event_time, target)
     except Exception as e:  # an FMU error or a value it refuses: a failed run, not a failed study
         row["status"] = "failed"
-        row["message"] = "; ".join([*log, f"{type(e).__name__}: {e}"])
-    return row, fmi_seconds
+        row["message"] = "; ".join([*_logged(study, fmu_path), f"{type(e).__name__}: {e}"])
+    return row, seconds
+
+
+def _logged(study, fmu_path):
+    """The error messages the flight's FMUs logged, each with its component in a system."""
+    if study.system is None:
+        return list(_FMUS[(fmu_path, None)][3]) if (fmu_path, None) in _FMUS else []
+    system = _SYSTEMS.get(study.system)
+    return [f"{c}: {m}" for c, u in (system.components.items() if system else []) for m in u.log]
+
+
+def simulate_scenario(study, fmu_path, values):
+    """One flight of the scenario with the drawn `values`: the times, the
+    `RECORDED` outputs after each step (one row a step), the event time, the
+    set point and the seconds spent in FMI calls."""
+    slave, variables, nominal, log = _slave(fmu_path)
+    log.clear()
+    parameters, events, event_time = flight_plan(study, values, nominal)
+    target = (10.0, 5.0, 5.0)
+    for row in events:
+        target = tuple(row.get(k, target[i]) for i, k in enumerate(("x_ref", "y_ref", "z_ref")))
+    clock = time.perf_counter()
+    slave.reset()
+    slave.setupExperiment(startTime=0.0, stopTime=study.stop_time)
+    for name, value in parameters.items():
+        _set(slave, variables, name, value)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    fmi_seconds = time.perf_counter() - clock
+    steps = round(study.stop_time / study.step)
+    refs = [variables[n].valueReference for n in RECORDED]
+    out = np.empty((steps, len(RECORDED)))
+    pending = list(events)
+    for k in range(steps):
+        t = k * study.step
+        started = time.perf_counter()
+        while pending and pending[0]["time"] <= t + 1e-9:
+            for name, value in pending.pop(0).items():
+                if name != "time":
+                    _set(slave, variables, name, value)
+        slave.doStep(currentCommunicationPoint=t, communicationStepSize=study.step)
+        out[k] = slave.getReal(refs)
+        fmi_seconds += time.perf_counter() - started
+    return (np.arange(steps) + 1) * study.step, out, event_time, target, fmi_seconds
+
+
+# ---------------------------------------------------------------- system flights
+
+@dataclass
+class Component:
+    """One component of a system on this worker: its name, FMU instance,
+    variables, start values, log, the SSD's parameter bindings, and the FMI
+    functions of the stepping loop, called straight through ctypes."""
+    name: str
+    slave: object
+    variables: dict
+    nominal: dict
+    log: list
+    bindings: dict
+
+    def __post_init__(self):
+        functions = self.slave._functions
+        self.get, self.set, self.do_step = functions["fmi2GetReal"], functions["fmi2SetReal"], functions["fmi2DoStep"]
+
+
+@dataclass
+class Link:
+    """The connections from one component to another, as ctypes arrays: one
+    fmi2GetReal of `outputs` into `buffer`, one fmi2SetReal of `buffer` into
+    `inputs`."""
+    source: Component
+    outputs: object
+    destination: Component
+    inputs: object
+    buffer: object
+
+
+@dataclass
+class System:
+    components: dict  # name -> Component, in the SSD's order
+    links: list  # of Link, one per ordered pair of connected components
+
+
+_SYSTEMS = {}  # per worker process: SSP path -> System
+
+
+def read_connections(ssp):
+    """The SSD's connections as (start element, start connector, end element, end connector)."""
+    with zipfile.ZipFile(ssp) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    return [(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+            for c in root.iter(f"{SSD}Connection")]
+
+
+def _system(ssp):
+    """This process's instances of the system's FMUs: unpacked from the SSP
+    and instantiated once, one per component, with the connections grouped
+    by pair of components."""
+    if ssp not in _SYSTEMS:
+        components, _, _, _ = read_system(ssp)
+        directory = tempfile.mkdtemp(prefix="study-ssp-")
+        with zipfile.ZipFile(ssp) as z:
+            z.extractall(directory)
+        units = {name: Component(name, *_slave(os.path.join(directory, source), name), bindings)
+                 for name, (source, bindings) in components.items()}
+        if "plant" not in units:
+            raise ValueError(f"{ssp}: a system study records the component `plant`, which this system lacks")
+        pairs = {}
+        for start, output, end, input_ in read_connections(ssp):
+            for c, n in ((start, output), (end, input_)):
+                if units[c].variables[n].type != "Real":
+                    raise ValueError(f"{ssp}: connection of {c}.{n}: only Real connections are supported")
+            pairs.setdefault((start, end), []).append((units[start].variables[output].valueReference,
+                                                       units[end].variables[input_].valueReference))
+        links = []
+        for (start, end), refs in pairs.items():
+            vr = ctypes.c_uint * len(refs)
+            links.append(Link(units[start], vr(*[a for a, _ in refs]), units[end], vr(*[b for _, b in refs]),
+                              (ctypes.c_double * len(refs))()))
+        _SYSTEMS[ssp] = System(units, links)
+    return _SYSTEMS[ssp]
+
+
+def _variable(system, name):
+    """(component, variable) of "component.variable"."""
+    component, dot, variable = name.partition(".")
+    if not dot or component not in system.components:
+        raise ValueError(f"{name!r}: a system study names its variables COMPONENT.VARIABLE, the component one of "
+                         f"{', '.join(system.components)}")
+    if variable not in system.components[component].variables:
+        raise ValueError(f"{name!r}: {component} has no variable {variable!r}")
+    return component, variable
+
+
+def _having(system, variable):
+    """The components that have `variable`."""
+    return [c for c, u in system.components.items() if variable in u.variables]
+
+
+def system_plan(study, values, system):
+    """Start values of each component (the SSD's bindings, then the drawn
+    values), time-stamped input changes as (time, component, variable,
+    value), the event time and the position set point of the controller."""
+    parameters = {c: dict(u.bindings) for c, u in system.components.items()}
+    kinds = {study.samples[n]["kind"]: n for n in study.samples}
+    for name, s in study.samples.items():
+        if s["kind"] == "scale":
+            for p in s["parameters"]:
+                c, v = _variable(system, p)
+                parameters[c][v] = parameters[c].get(v, system.components[c].nominal[v]) * values[name]
+        elif s["kind"] == "parameter":
+            c, v = _variable(system, s["parameter"])
+            parameters[c][v] = values[name]
+    for kind, variable in (("wind_speed", "mean_wind_speed"), ("wind_direction", "mean_wind_direction")):
+        if kind in kinds:
+            if not _having(system, variable):
+                raise ValueError(f"sample {kinds[kind]}: no component of the system has {variable}")
+            for c in _having(system, variable):
+                parameters[c][variable] = values[kinds[kind]]
+    events, event_time = [], 0.0
+    if "lost_rotor" in kinds or "loss_time" in kinds:
+        rotor = int(values[kinds["lost_rotor"]]) if "lost_rotor" in kinds else 1
+        event_time = float(values[kinds["loss_time"]]) if "loss_time" in kinds else 15.0
+        health = f"rotor_health[{rotor}]"
+        events = [(event_time, c, health, 0.0) for c in _having(system, health)]
+    # The set point the controller holds: that of the one component besides the plant with position set points.
+    controller = next((c for c in _having(system, "x_ref") if c != "plant"), "plant")
+    u = system.components[controller]
+    target = tuple(float(parameters[controller].get(n, u.nominal.get(n, 0.0))) for n in ("x_ref", "y_ref", "z_ref"))
+    return parameters, events, event_time, target
+
+
+def _check(status, what):
+    if status > 1:  # worse than fmi2Warning
+        raise RuntimeError(f"{what} returned status {status}")
+
+
+def _exchange(links):
+    """Every connection's output to its input: all outputs read first, then
+    all inputs set, so that no value read depends on one set in the same
+    exchange."""
+    for k in links:
+        _check(k.source.get(k.source.slave.component, k.outputs, len(k.outputs), k.buffer),
+               f"{k.source.name}: fmi2GetReal")
+    for k in links:
+        _check(k.destination.set(k.destination.slave.component, k.inputs, len(k.inputs), k.buffer),
+               f"{k.destination.name}: fmi2SetReal")
+
+
+def simulate_system(study, values, recorded=RECORDED):
+    """One flight of the system with the drawn `values`: the times, the
+    plant's `recorded` outputs after each step (one row a step), the event
+    time, the set point and the seconds of the flight's FMI calls (here the
+    whole loop: its calls go straight through ctypes). The FMUs are reset,
+    set up with their start values and initialized together, exchanging the
+    connected values (as many rounds as components, as libcosim does); then
+    every step, all step from the same communication point and exchange
+    their outputs after it (Jacobi): what the controller computes from the
+    state at t reaches the plant at t + step."""
+    system = _system(study.system)
+    units = list(system.components.values())
+    for u in units:
+        u.log.clear()
+    parameters, events, event_time, target = system_plan(study, values, system)
+    clock = time.perf_counter()
+    for name, u in system.components.items():
+        u.slave.reset()
+        u.slave.setupExperiment(startTime=0.0, stopTime=study.stop_time)
+        for variable, value in parameters[name].items():
+            _set(u.slave, u.variables, variable, value)
+    for u in units:
+        u.slave.enterInitializationMode()
+    for _ in units:
+        _exchange(system.links)
+    for u in units:
+        u.slave.exitInitializationMode()
+    plant = system.components["plant"]
+    refs = (ctypes.c_uint * len(recorded))(*[plant.variables[n].valueReference for n in recorded])
+    buffer = (ctypes.c_double * len(recorded))()
+    view = np.frombuffer(buffer)
+    steps, h = round(study.stop_time / study.step), study.step
+    out = np.empty((steps, len(recorded)))
+    pending = sorted(events, key=lambda e: e[0])
+    stepping = [(u.do_step, u.slave.component, u.name) for u in units]
+    for k in range(steps):
+        t = k * h
+        while pending and pending[0][0] <= t + 1e-9:
+            _, c, variable, value = pending.pop(0)
+            _set(system.components[c].slave, system.components[c].variables, variable, value)
+        for do_step, component, name in stepping:
+            _check(do_step(component, t, h, 1), f"{name}: fmi2DoStep at t = {t:g} s")
+        _exchange(system.links)
+        _check(plant.get(plant.slave.component, refs, len(recorded), buffer), "plant: fmi2GetReal")
+        out[k] = view
+    return (np.arange(steps) + 1) * h, out, event_time, target, time.perf_counter() - clock
 
 
 def run_batch(study_path, fmu_path, indices):

@@ -18,21 +18,12 @@ from conftest import ROOT
 sys.path.insert(0, str(ROOT / "scripts"))
 import study as st  # noqa: E402
 
-# A short version of studies/rotor_loss_dispersion.toml: the same kinds of
-# draws, 16 s of flight with the loss between 10 and 12 s.
-SHORT = """
-name = "short"
-title = "Short rotor-loss study"
-scenario = "rotor_loss"
-airframe = "typhoon_h480"
-runs = {runs}
-seed = 11
-batch = {batch}
-stop_time = 16.0
-communication_step = 0.01
+# The draws of the short studies: those of studies/rotor_loss_dispersion.toml
+# with the loss between 10 and 12 s of a 16 s flight.
+SAMPLES = """
 [samples.mass_scale]
 kind = "scale"
-parameters = ["mass"]
+parameters = ["{mass}"]
 distribution = "uniform"
 low = {mass_low}
 high = 1.1
@@ -57,10 +48,44 @@ low = 10.0
 high = 12.0
 """
 
+# A short version of studies/rotor_loss_dispersion.toml.
+SHORT = """
+name = "short"
+title = "Short rotor-loss study"
+scenario = "rotor_loss"
+airframe = "typhoon_h480"
+runs = {runs}
+seed = 11
+batch = {batch}
+stop_time = 16.0
+communication_step = 0.01
+""" + SAMPLES
 
-def short_study(tmp_path, runs=12, batch=3, mass_low=0.9):
+# The same draws for the coupled system in turbulence (its own 1 ms step),
+# the plant's mass drawn, and the turbulence's seed.
+SHORT_SYSTEM = """
+name = "short_system"
+title = "Short closed-loop rotor-loss study"
+system = "closed_loop_windy"
+runs = {runs}
+seed = 11
+batch = {batch}
+stop_time = 16.0
+[samples.turbulence_seed]
+kind = "parameter"
+parameter = "wind.seed"
+distribution = "integer"
+low = 0
+high = 1000
+""" + SAMPLES
+STUDIES = [pytest.param(False, id="scenario"), pytest.param(True, id="system")]
+
+
+def short_study(tmp_path, runs=12, batch=3, mass_low=0.9, system=False):
+    """The short scenario study, or with `system` the short system study."""
     path = tmp_path / "short.toml"
-    path.write_text(SHORT.format(runs=runs, batch=batch, mass_low=mass_low))
+    template, mass = (SHORT_SYSTEM, "plant.mass") if system else (SHORT, "mass")
+    path.write_text(template.format(runs=runs, batch=batch, mass_low=mass_low, mass=mass))
     return path
 
 
@@ -70,8 +95,9 @@ def test_each_flight_draws_from_its_own_seed(tmp_path):
     assert st.draw(study, 5) != st.draw(study, 6)
 
 
-def test_the_table_does_not_depend_on_the_number_of_workers(tmp_path, fmu_path):
-    path = short_study(tmp_path)
+@pytest.mark.parametrize("system", STUDIES)
+def test_the_table_does_not_depend_on_the_number_of_workers(tmp_path, fmu_path, system):
+    path = short_study(tmp_path, system=system)
     one, _ = st.run_study(path, fmu_path, out=tmp_path / "one", workers=1)
     two, timing = st.run_study(path, fmu_path, out=tmp_path / "two", workers=2)
     assert timing["workers"] == 2
@@ -107,10 +133,13 @@ def test_a_worker_killed_mid_study_loses_no_run(tmp_path, fmu_path):
     assert table.equals(calm)
 
 
-def test_a_failing_flight_is_a_row_not_a_failed_study(tmp_path, fmu_path):
+@pytest.mark.parametrize("system", STUDIES)
+def test_a_failing_flight_is_a_row_not_a_failed_study(tmp_path, fmu_path, system):
     """Masses drawn down to -0.5 of nominal: the FMU refuses a negative mass;
-    those flights are recorded as failed with the FMU's reason."""
-    path = short_study(tmp_path, runs=8, batch=4, mass_low=-0.5)
+    those flights are recorded as failed with the FMU's reason (in a system,
+    named with its component), and the flights after them on the same
+    instances fly."""
+    path = short_study(tmp_path, runs=8, batch=8, mass_low=-0.5, system=system)
     table, _ = st.run_study(path, fmu_path, out=tmp_path / "failing", workers=1)
     rows = table.to_pylist()
     assert len(rows) == 8
@@ -119,7 +148,9 @@ def test_a_failing_flight_is_a_row_not_a_failed_study(tmp_path, fmu_path):
     for r in failed:
         assert r["mass_scale"] <= 0.0
         assert "mass" in r["message"] and not r["success"]
+        assert r["message"].startswith("plant: fmi2") == system, r["message"]
     assert all(r["mass_scale"] > 0.0 for r in rows if r["status"] == "ok")
+    assert any(a["status"] == "failed" and b["status"] == "ok" for a, b in zip(rows, rows[1:]))
 
 
 def test_an_interrupted_study_resumes_without_redoing_its_runs(tmp_path, fmu_path):
@@ -144,3 +175,25 @@ def test_the_shipped_study_loads_and_draws():
     assert all(10.0 <= v["loss_time"] <= 20.0 and 0.0 <= v["wind_speed"] <= 8.0 for v in values)
     assert 0.9 <= min(v["mass_scale"] for v in values) and max(v["mass_scale"] for v in values) <= 1.1
     assert np.isclose(np.mean([v["wind_speed"] for v in values]), 4.0, atol=0.6)
+
+
+@pytest.mark.parametrize("master", ["fmpy", "libcosim"])
+def test_a_system_flight_with_nothing_drawn_is_the_masters_run(tmp_path, master):
+    """closed_loop_windy.ssp (drag, a mean wind, turbulence), nothing drawn:
+    the study's Jacobi loop gives the run of scripts/closed_loop.py's master,
+    on the first flight of its instances and after a reset; the positions at
+    20 s within 1e-12 m (measured: identical to the last bit, in every
+    recorded output at every step)."""
+    import closed_loop
+    path = tmp_path / "nothing.toml"
+    path.write_text('name = "nothing"\ntitle = "Nothing drawn"\nsystem = "closed_loop_windy"\nruns = 1\nseed = 0\n'
+                    'stop_time = 20.0\n')
+    study = st.load_study(path)
+    flights = [st.simulate_system(study, {}) for _ in range(2)]
+    reference = closed_loop.run(master, study.system)
+    i = int(np.argmin(np.abs(reference["time"] - 20.0)))
+    assert abs(reference["time"][i] - 20.0) < 1e-9
+    for times, out, *_ in flights:
+        assert times[-1] == 20.0
+        for j, name in enumerate(["x", "y", "z"]):
+            assert abs(out[-1, j] - reference[name][i]) <= 1e-12, name
