@@ -177,6 +177,30 @@ def test_the_shipped_study_loads_and_draws():
     assert np.isclose(np.mean([v["wind_speed"] for v in values]), 4.0, atol=0.6)
 
 
+def test_the_shipped_system_study_draws_what_it_says(tmp_path):
+    """studies/closed_loop_dispersion.toml: the plant's mass is scaled from
+    the SSD's binding while the controller keeps the nominal one, the wind's
+    mean, turbulence level and seed are set, and the plant and the controller
+    lose the same rotor at the same time."""
+    study = st.load_study(ROOT / "studies" / "closed_loop_dispersion.toml")
+    system = st._system(study.system)
+    nominal = {c: u.bindings for c, u in system.components.items()}
+    assert study.step == 0.001 and study.stop_time == 30.0 and study.runs >= 1000
+    for i in range(50):
+        values = st.draw(study, i)
+        parameters, events, event_time, target = st.system_plan(study, values, system)
+        assert parameters["plant"]["mass"] == nominal["plant"]["mass"] * values["plant_mass_scale"]
+        assert parameters["controller"]["mass"] == nominal["controller"]["mass"]
+        assert parameters["controller"]["Kd_pitch"] == nominal["controller"]["Kd_pitch"] * values["attitude_gain_scale"]
+        assert parameters["wind"]["mean_wind_speed"] == values["wind_speed"]
+        assert parameters["wind"]["seed"] == values["turbulence_seed"]
+        assert parameters["wind"]["turbulence_w20"] in (7.7, 15.4, 23.2)
+        health = f"rotor_health[{values['lost_rotor']}]"
+        assert sorted(events) == [(values["loss_time"], "controller", health, 0.0),
+                                  (values["loss_time"], "plant", health, 0.0)]
+        assert event_time == values["loss_time"] and target == (10.0, 5.0, 5.0)
+
+
 @pytest.mark.parametrize("master", ["fmpy", "libcosim"])
 def test_a_system_flight_with_nothing_drawn_is_the_masters_run(tmp_path, master):
     """closed_loop_windy.ssp (drag, a mean wind, turbulence), nothing drawn:
