@@ -527,6 +527,13 @@ def _write_part(rows, path):
     os.replace(tmp, path)  # a part is there whole or not at all
 
 
+def _written(path, runs):
+    """Whether the part `path` holds exactly the flights `runs`: a study of
+    fewer runs, or of other batches, leaves parts that hold others."""
+    import pyarrow.parquet as pq
+    return path.exists() and pq.read_table(path, columns=["run"]).column("run").to_pylist() == runs
+
+
 def _progress(done, total, started, width=40):
     filled = int(width * done / max(total, 1))
     rate = done / max(time.perf_counter() - started, 1e-9)
@@ -551,7 +558,7 @@ def run_study(study_path, fmu_path, out=None, scheduler=None, workers=None, runs
         shutil.rmtree(parts)
     parts.mkdir(parents=True, exist_ok=True)
     batches = [list(range(s, min(s + study.batch, n))) for s in range(0, n, study.batch)]
-    todo = [(k, b) for k, b in enumerate(batches) if not (parts / f"batch_{k:05d}.parquet").exists()]
+    todo = [(k, b) for k, b in enumerate(batches) if not _written(parts / f"batch_{k:05d}.parquet", b)]
     if max_batches is not None:
         todo = todo[:max_batches]
     own = None
@@ -579,7 +586,7 @@ def run_study(study_path, fmu_path, out=None, scheduler=None, workers=None, runs
             own.close()
     timing["wall_seconds"] = time.perf_counter() - started
     written = [parts / f"batch_{k:05d}.parquet" for k in range(len(batches))]
-    if not all(p.exists() for p in written):
+    if not all(_written(p, b) for p, b in zip(written, batches)):
         return None, timing  # stopped early (max_batches): run again to finish
     table = pa.concat_tables([pq.read_table(p) for p in written], promote_options="default").sort_by("run")
     pq.write_table(table, out / "results.parquet")

@@ -221,3 +221,14 @@ def test_a_system_flight_with_nothing_drawn_is_the_masters_run(tmp_path, master)
         assert times[-1] == 20.0
         for j, name in enumerate(["x", "y", "z"]):
             assert abs(out[-1, j] - reference[name][i]) <= 1e-12, name
+
+
+def test_a_study_resumed_with_more_runs_flies_its_short_last_batch_again(tmp_path, fmu_path):
+    """5 runs in batches of 3 end with a batch of two; the same study run
+    again with 6 flies that batch again, whole, and keeps the first."""
+    path = short_study(tmp_path, runs=12, batch=3)
+    out = tmp_path / "grown"
+    st.run_study(path, fmu_path, out=out, workers=1, runs=5)
+    table, timing = st.run_study(path, fmu_path, out=out, workers=1, runs=6)
+    assert table.column("run").to_pylist() == list(range(6))
+    assert timing["flights"] == 3
