@@ -3,7 +3,8 @@
 //!   coupled systems into `systems/`
 //! - `simulate [scenario] [--airframe NAME]`: a scenario through fmpy;
 //!   `simulate closed_loop [--master NAME]`: the coupled system through a master
-//! - `sweep studies/NAME.toml`: a Monte Carlo study on Dask
+//! - `sweep studies/NAME.toml`: a Monte Carlo study on Dask, of a scenario or
+//!   of a coupled system (docs/studies.md)
 //! - `test`: every test (Rust, then the FMUs through fmpy, libcosimpy, ecos,
 //!   fmu-manipulation-toolbox, Dask, C and valgrind)
 //! - `bench [--baseline LIB XML]`: the benchmarks and the C baseline
@@ -101,7 +102,8 @@ fn simulate(args: &[String]) -> Result<(), String> {
 
 /// `sweep studies/NAME.toml [--scheduler tcp://HOST:8786] [...]`: a Monte
 /// Carlo study on Dask (scripts/study.py), on a local cluster unless a
-/// scheduler is named.
+/// scheduler is named. Building the FMUs also writes the systems of
+/// `systems/`, which a system study flies (`--fmu` is then unused).
 fn sweep(args: &[String]) -> Result<(), String> {
     let fmu = fmu::build()?;
     let python = python::venv()?;
