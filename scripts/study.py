@@ -8,7 +8,8 @@ and events, in batches on a Dask cluster, into one Parquet table with plots.
     python scripts/study.py STUDY --fmu FMU --scheduler tcp://HOST:8786   # an existing cluster
     python scripts/study.py STUDY --fmu FMU --runs 100                    # fewer flights
 
-From Python: `from study import run_study; table = run_study("studies/x.toml", fmu)`.
+From Python: `from study import run_study; table, timing = run_study("studies/x.toml", fmu)`.
+Every key of a study file, the metrics and the results: docs/studies.md.
 
 - A study flies either `scenario = NAME` (scenarios/NAME.toml, the one FMU
   of --fmu) or `system = NAME` (systems/NAME.ssp, or the path of an .ssp,
@@ -20,8 +21,9 @@ From Python: `from study import run_study; table = run_study("studies/x.toml", f
   drops `rotor_health[i]` of every component that has it (the plant's
   physics and the controller's allocation, a perfect fault detection as in
   a scenario). The FMUs step in a fixed-step Jacobi loop over the SSD's
-  connections, as the masters of scripts/closed_loop.py do (same results
-  as libcosim's), at the SSD's step unless the study gives one.
+  connections, as the masters of scripts/closed_loop.py do (the same
+  results as their fmpy and libcosim runs, to the last bit), at the SSD's
+  step unless the study gives one.
 - Reproducible: flight i draws its values from a generator seeded by (study
   seed, i), so the table is the same whatever the number of workers or the
   order in which they finish.
@@ -31,8 +33,10 @@ From Python: `from study import run_study; table = run_study("studies/x.toml", f
   (its result does not depend on where it runs); a flight that fails (an FMU
   error, a value out of range) is a row with status "failed" and the message;
   every finished batch is written at once to `parts/`, and a study started
-  again skips the batches already written (`--fresh` starts over).
+  again skips the batches already written with their runs (`--fresh` starts
+  over).
 """
+
 import argparse
 import ctypes
 import math
