@@ -1,8 +1,9 @@
-"""The C side: the cbindgen header against the official FMI 2.0 headers, and a
-C importer under valgrind."""
+"""The C side: the cbindgen headers against the official FMI 2.0 and 3.0
+headers, and a C importer under valgrind."""
 
 import os
 import pathlib
+import re
 import shutil
 import subprocess
 
@@ -12,29 +13,48 @@ import pytest
 from conftest import ROOT, VALGRIND_MEMCHECK, assert_valgrind_clean, require
 
 OFFICIAL = pathlib.Path(fmpy.__file__).parent / "c-code"
-HEADER = ROOT / "target/include/hexacopter_fmi2.h"
+# Per version: the generated header (xtask/src/header.rs), and how many
+# functions the official fmiXFunctionTypes.h declares (each one is exported).
+HEADERS = {version: (ROOT / f"target/include/hexacopter_{version}.h", functions)
+           for version, functions in (("fmi2", 44), ("fmi3", 75))}
 
 
-def compile_with_official_headers(header_dir, tmp_path):
+def compile_with_official_headers(version, header_dir, tmp_path):
     source = tmp_path / "check.c"
-    source.write_text('#include "fmi2Functions.h"\n#include "hexacopter_fmi2.h"\nint main(void) { return 0; }\n')
+    source.write_text(f'#include "{version}Functions.h"\n#include "hexacopter_{version}.h"\n'
+                      "int main(void) { return 0; }\n")
     return subprocess.run([require("gcc"), "-std=c99", "-Wall", "-Werror", "-pedantic", "-fsyntax-only",
                            f"-I{OFFICIAL}", f"-I{header_dir}", str(source)], capture_output=True, text=True)
 
 
-def test_header_matches_the_official_signatures(tmp_path):
-    text = HEADER.read_text()
-    assert text.count("fmi2") >= 34
-    result = compile_with_official_headers(HEADER.parent, tmp_path)
+@pytest.mark.parametrize("version", HEADERS)
+def test_header_matches_the_official_signatures(version, tmp_path):
+    header, functions = HEADERS[version]
+    text = header.read_text()
+    # One declaration of each function the official header types, and nothing else.
+    official = set(re.findall(rf"\b({version}\w+)TYPE\b", (OFFICIAL / f"{version}FunctionTypes.h").read_text()))
+    declared = re.findall(rf"\b({version}\w+)\(", text)
+    assert len(official) == functions
+    assert sorted(declared) == sorted(official)
+    result = compile_with_official_headers(version, header.parent, tmp_path)
     assert result.returncode == 0, result.stderr
 
 
-def test_header_check_catches_a_wrong_signature(tmp_path):
+@pytest.mark.parametrize("version, right, wrong", [
+    ("fmi2", "fmi2Real communicationStepSize", "float communicationStepSize"),
+    ("fmi3", "fmi3Float64 communicationStepSize", "float communicationStepSize"),
+    # fmi3Boolean is a u8 on the Rust side and C's bool in the official
+    # header: the header must keep the typedef's name, and would fail if it
+    # spelled the Rust type (see xtask/src/header.rs).
+    ("fmi3", "fmi3Boolean eventModeUsed", "uint8_t eventModeUsed"),
+])
+def test_header_check_catches_a_wrong_signature(version, right, wrong, tmp_path):
     """Negative control: the same check fails once one parameter type is wrong."""
-    broken = HEADER.read_text().replace("fmi2Real communicationStepSize", "float communicationStepSize")
-    assert broken != HEADER.read_text()
-    (tmp_path / "hexacopter_fmi2.h").write_text(broken)
-    result = compile_with_official_headers(tmp_path, tmp_path)
+    header, _ = HEADERS[version]
+    broken = header.read_text().replace(right, wrong)
+    assert broken != header.read_text()
+    (tmp_path / header.name).write_text(broken)
+    result = compile_with_official_headers(version, tmp_path, tmp_path)
     assert result.returncode != 0
     assert "conflicting types" in result.stderr
 
