@@ -3,6 +3,8 @@ FMU2Slave wrapper that records what the FMU logs."""
 
 import ctypes
 import pathlib
+
+import fmpy
 import shutil
 import tempfile
 
@@ -12,6 +14,8 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+# The official FMI C headers, shipped with fmpy.
+OFFICIAL = pathlib.Path(fmpy.__file__).parent / "c-code"
 SCENARIOS = ROOT / "scenarios"
 
 # Leak check of the C importers: every kind of leak counts as an error, "still

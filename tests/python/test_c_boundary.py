@@ -7,12 +7,10 @@ import re
 import shutil
 import subprocess
 
-import fmpy
 import pytest
 
-from conftest import ROOT, VALGRIND_MEMCHECK, assert_valgrind_clean, require
+from conftest import OFFICIAL, ROOT, VALGRIND_MEMCHECK, assert_valgrind_clean, require
 
-OFFICIAL = pathlib.Path(fmpy.__file__).parent / "c-code"
 # Per version: the generated header (xtask/src/header.rs), and how many
 # functions the official fmiXFunctionTypes.h declares (each one is exported).
 HEADERS = {version: (ROOT / f"target/include/hexacopter_{version}.h", functions)

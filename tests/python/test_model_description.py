@@ -7,7 +7,7 @@ import zipfile
 
 from fmpy.validation import validate_fmu
 
-from conftest import require
+from conftest import OFFICIAL, require
 
 # The contract of docs/interface.md: name -> (causality, unit, display unit).
 CONTRACT = {
@@ -101,7 +101,10 @@ def test_exports_exactly_the_fmi_functions(unzipped):
     symbols = subprocess.run([require("nm", "binutils"), "-D", "--defined-only", library], check=True,
                              capture_output=True, text=True).stdout
     exported = {line.split()[-1] for line in symbols.splitlines() if re.search(r" [TD] ", line)}
-    assert exported == {"fmi2" + f for f in FMI_FUNCTIONS}
+    # One binary for both versions: FMI 2.0's functions and every function FMI 3.0's header types.
+    fmi3 = set(re.findall(r"\b(fmi3\w+)TYPE\b", (OFFICIAL / "fmi3FunctionTypes.h").read_text()))
+    assert len(fmi3) == 75
+    assert exported == {"fmi2" + f for f in FMI_FUNCTIONS} | fmi3
 
 
 def test_archive_layout(fmu_path):

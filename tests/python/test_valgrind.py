@@ -13,13 +13,11 @@ import re
 import subprocess
 import time
 
-import fmpy
 import pytest
 from fmpy import extract, read_model_description
 
-from conftest import ROOT, VALGRIND_MEMCHECK, assert_valgrind_clean, require
+from conftest import OFFICIAL, ROOT, VALGRIND_MEMCHECK, assert_valgrind_clean, require
 
-OFFICIAL = pathlib.Path(fmpy.__file__).parent / "c-code"
 SOURCES = {"fmi2": ROOT / "tests/c/every_function.c", "fmi3": ROOT / "tests/c/every_function3.c"}
 # How many functions each version's fmiXFunctionTypes.h declares.
 FUNCTION_COUNTS = {"fmi2": 44, "fmi3": 75}
@@ -153,8 +151,6 @@ def test_every_function_natively(version, name, native_runs):
             in out.stderr
 
 
-@pytest.mark.xfail(strict=True, reason="BUG in core/src/fmi/: FMI 3.0 messages name FMI 2.0 functions "
-                   "(fmi3SerializeFMUState: '... (see fmi2SerializedFMUstateSize)', from fmu_state.rs)")
 def test_fmi3_messages_name_no_fmi2_function(native_runs):
     out = native_runs("fmi3", "Hexacopter")
     assert out.returncode == 0
@@ -162,9 +158,6 @@ def test_fmi3_messages_name_no_fmi2_function(native_runs):
 
 
 @pytest.mark.parametrize("name", CS_ONLY)
-@pytest.mark.xfail(strict=True, reason="BUG in core/src/fmi3/ffi.rs: fmi3InstantiateScheduledExecution's "
-                   "message says 'this FMU offers Co-Simulation and Model Exchange' for every FMU, also for "
-                   "those that offer Co-Simulation only")
 def test_scheduled_execution_refusal_names_the_offered_interfaces(name, native_runs):
     out = native_runs("fmi3", name)
     assert out.returncode == 0

@@ -15,10 +15,10 @@ use super::states::Interface;
 use super::status::Status;
 use crate::variables::FmuModel;
 
-/// A new instance of `M` for `interface`, or None with the reason logged
+/// A new instance of `M` for `interface`, or NULL with the reason logged
 /// as "`function`: reason" when the name is empty, the FMU does not offer
-/// the interface, or `token` (the GUID or instantiation token) is not this
-/// binary's. Never unwinds.
+/// the interface, or the argument `token` (its C name `token_name`: the
+/// GUID or the instantiation token) is not this binary's GUID. Never unwinds.
 ///
 /// # Safety
 /// `name` and `token` must be NULL or NUL-terminated strings.
@@ -26,7 +26,7 @@ pub unsafe fn instantiate<M: FmuModel>(
     function: &str,
     name: *const c_char,
     interface: Interface,
-    token: *const c_char,
+    (token, token_name): (*const c_char, &str),
     logger: impl FnOnce(&str) -> Logger,
 ) -> *mut c_void {
     let built = catch_unwind(AssertUnwindSafe(|| {
@@ -56,11 +56,11 @@ pub unsafe fn instantiate<M: FmuModel>(
         }
         let table = SharedTable::<M>::acquire();
         let expected = &table.guid;
-        match string(token, "the GUID") {
+        match string(token, token_name) {
             Ok(given) if given == expected => {}
             Ok(given) => {
                 return fail(format!(
-                    "the GUID {given} does not match this binary's {expected}"
+                    "{token_name} {given} does not match this binary's {expected}"
                 ))
             }
             Err(e) => return fail(e.message),

@@ -223,16 +223,16 @@ impl<M: SerializableModel> Instance<M> {
         Ok(self.encode(saved)?.len())
     }
 
-    /// fmi2SerializeFMUstate: writes `saved` to the start of `bytes`, which
+    /// SerializeFMUState: writes `saved` to the start of `bytes`, which
     /// must hold at least [`Self::serialized_fmu_state_size`] bytes.
     pub fn serialize_fmu_state(&self, saved: &FmuState<M>, bytes: &mut [u8]) -> CallResult {
         let encoded = self.encode(saved)?;
         let Some(target) = bytes.get_mut(..encoded.len()) else {
             return Err(error(format!(
-                "size = {} is smaller than the {} bytes of the serialized FMU state \
-                 (see fmi2SerializedFMUstateSize)",
+                "size = {} is smaller than the {} bytes of the serialized FMU state (see {})",
                 bytes.len(),
-                encoded.len()
+                encoded.len(),
+                self.version.function("SerializedFMUStateSize")
             )));
         };
         target.copy_from_slice(&encoded);

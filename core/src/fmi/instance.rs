@@ -169,7 +169,12 @@ impl<M: FmuModel> Instance<M> {
             .copied()
             .flatten()
             .map(|i| &self.table.variables[i as usize])
-            .ok_or_else(|| error(format!("unknown {base:?} value reference {vr}")))
+            .ok_or_else(|| {
+                error(format!(
+                    "unknown {} value reference {vr}",
+                    self.version.type_name(base)
+                ))
+            })
     }
 
     /// Before reading values in initialization mode, rebuild the model so that

@@ -5,6 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::variables::BaseType;
+
 /// Declares a version's `Call`, every function that takes an instance, and
 /// its names (`prefix` and the call) from one list.
 macro_rules! calls {
@@ -106,6 +108,18 @@ impl Version {
                     .replace("Deserialize", "DeSerialize")
             ),
             Self::Fmi3 => format!("fmi3{call}"),
+        }
+    }
+
+    /// The name of the variable type `base` in this version (FMI 3.0's
+    /// Float64 and Int32 are FMI 2.0's Real and Integer).
+    pub fn type_name(self, base: BaseType) -> &'static str {
+        match (self, base) {
+            (Self::Fmi2, BaseType::Real) => "Real",
+            (Self::Fmi2, BaseType::Integer) => "Integer",
+            (Self::Fmi3, BaseType::Real) => "Float64",
+            (Self::Fmi3, BaseType::Integer) => "Int32",
+            (_, BaseType::Boolean) => "Boolean",
         }
     }
 

@@ -89,14 +89,20 @@ pub unsafe fn fmi2Instantiate<M: SerializableModel>(
             return std::ptr::null_mut();
         }
     };
-    c_calls::instantiate::<M>("fmi2Instantiate", instanceName, interface, fmuGUID, |name| {
-        Logger::new(
-            functions.logger,
-            functions.componentEnvironment,
-            name,
-            loggingOn != FMI2_FALSE,
-        )
-    })
+    c_calls::instantiate::<M>(
+        "fmi2Instantiate",
+        instanceName,
+        interface,
+        (fmuGUID, "fmuGUID"),
+        |name| {
+            Logger::new(
+                functions.logger,
+                functions.componentEnvironment,
+                name,
+                loggingOn != FMI2_FALSE,
+            )
+        },
+    )
 }
 
 /// fmi2FreeInstance. Also frees an instance in state Fatal: its memory is

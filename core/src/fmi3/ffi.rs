@@ -115,7 +115,7 @@ pub unsafe fn fmi3InstantiateModelExchange<M: SerializableModel>(
         "fmi3InstantiateModelExchange",
         instanceName,
         Interface::ModelExchange,
-        instantiationToken,
+        (instantiationToken, "instantiationToken"),
         logger,
     )
 }
@@ -160,7 +160,7 @@ pub unsafe fn fmi3InstantiateCoSimulation<M: SerializableModel>(
         "fmi3InstantiateCoSimulation",
         instanceName,
         Interface::CoSimulation,
-        instantiationToken,
+        (instantiationToken, "instantiationToken"),
         logger,
     )
 }
@@ -182,9 +182,17 @@ pub unsafe fn fmi3InstantiateScheduledExecution<M: SerializableModel>(
     _lockPreemption: fmi3LockPreemptionCallback,
     _unlockPreemption: fmi3UnlockPreemptionCallback,
 ) -> fmi3Instance {
+    let offered = M::INFO.interfaces;
+    let offers = match (offered.co_simulation(), offered.model_exchange()) {
+        (true, true) => "Co-Simulation and Model Exchange",
+        (true, false) => "Co-Simulation only",
+        _ => "Model Exchange only",
+    };
     Logger::fmi3(logMessage, instanceEnvironment, false).log(
         fmi3Status::Error,
-        "fmi3InstantiateScheduledExecution: this FMU offers Co-Simulation and Model Exchange, not Scheduled Execution",
+        &format!(
+            "fmi3InstantiateScheduledExecution: Scheduled Execution is not offered: this FMU offers {offers}"
+        ),
     );
     std::ptr::null_mut()
 }
