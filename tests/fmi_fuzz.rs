@@ -66,22 +66,24 @@
 //! Run: `cargo test --test fmi_fuzz -- --nocapture`.
 
 mod fmi_common;
+#[path = "fmi3_common/fuzz.rs"]
+mod fuzz;
 
 use std::collections::{BTreeMap, VecDeque};
 use std::ffi::{c_char, c_int, CStr, CString};
-use std::fmt::Write as _;
 use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use fmi_common::{callbacks, Log, Msg};
+use fuzz::*;
 use hexacopter::fmi2::ffi::*;
 use hexacopter::fmi2::instance::Instance;
 use hexacopter::fmi2::types::fmi2Status::{self, *};
 use hexacopter::fmi2::types::*;
 use hexacopter::simulator::Simulator;
-use hexacopter::variables::{guid, Access, BaseType, Causality, FmuModel, Slot, Variability};
+use hexacopter::variables::{guid, Causality};
 
 // ---------------------------------------------------------------- knobs
 
@@ -91,37 +93,6 @@ const MAX_INSTANCES: usize = 4;
 const MAX_SAVED: usize = 6;
 /// Calls per episode: then everything is freed and the run starts afresh.
 const EPISODE: u64 = 4000;
-/// Cost control: the most RK4 sub-steps plus controller samples the generator
-/// lets a call do that the FMU will carry out (keeps a call in the
-/// milliseconds). Steps beyond `WORK_LIMIT` are generated freely: the FMU
-/// refuses them without doing the work.
-const COST_CAP: f64 = 2e4;
-/// The README's limit: a step needing more RK4 sub-steps plus controller
-/// samples than this is refused with fmi2Error ("use shorter communication
-/// steps") and the instance goes to state Error.
-const WORK_LIMIT: f64 = 1e8;
-/// The README's limit: an airframe parameter above this magnitude is refused
-/// at initialization.
-const MAGNITUDE_LIMIT: f64 = 1e50;
-/// The airframe parameters, to which `MAGNITUDE_LIMIT` applies.
-const AIRFRAME: [&str; 16] = [
-    "motor_time_constant_up",
-    "motor_time_constant_down",
-    "Cd_x",
-    "Cd_y",
-    "Cd_z",
-    "rotor_drag_coefficient",
-    "mass",
-    "g",
-    "arm_length",
-    "C_T",
-    "C_tau",
-    "Jxx",
-    "Jyy",
-    "Jzz",
-    "J_r",
-    "motor_speed_max",
-];
 /// Tail of the call sequence printed on failure (`FMI_FUZZ_TAIL` overrides).
 const TAIL: usize = 60;
 /// A time-bounded run goes on past its deadline until it has made this many
@@ -129,11 +100,6 @@ const TAIL: usize = 60;
 const MIN_CALLS: u64 = 1_000_000;
 /// Calls of the second, short run that checks that a seed repeats its sequence.
 const REPRO_CALLS: u64 = 30_000;
-/// Number of continuous states and event indicators (Model Exchange).
-const NX: usize = 19;
-const NZ: usize = 1;
-/// Written into out-buffers before a call, to see what the FMU wrote.
-const SENTINEL: u64 = 0x7ff8_dead_beef_0001;
 
 /// Known problems. In the default mode the generator avoids the inputs that
 /// trigger them (B4, H4), or the model accepts the FMU's behaviour (D1, D3,
@@ -180,268 +146,6 @@ const KNOWN: &[(&str, &str)] = &[
          states fmi2NewDiscreteStates may also return a nextEventTime before the time",
     ),
 ];
-
-// ---------------------------------------------------------------- random numbers
-
-/// SplitMix64: small, fast, reproducible.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn chance(&mut self, p: f64) -> bool {
-        self.unit() < p
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-    fn pick<T: Copy>(&mut self, xs: &[T]) -> T {
-        xs[self.below(xs.len())]
-    }
-}
-
-/// Values that break naive code.
-const SPECIAL: [f64; 17] = [
-    f64::NAN,
-    f64::INFINITY,
-    f64::NEG_INFINITY,
-    1e308,
-    -1e308,
-    5e-324,
-    -5e-324,
-    0.0,
-    -0.0,
-    f64::MAX,
-    f64::MIN,
-    f64::MIN_POSITIVE,
-    1.0,
-    -1.0,
-    1e-300,
-    1e300,
-    -7.5,
-];
-
-fn any_f64(rng: &mut Rng) -> f64 {
-    match rng.below(3) {
-        0 => rng.pick(&SPECIAL),
-        1 => rng.range(-1e3, 1e3),
-        _ => {
-            let sign = if rng.chance(0.5) { -1.0 } else { 1.0 };
-            sign * 10f64.powf(rng.range(-320.0, 308.0))
-        }
-    }
-}
-
-fn finite_f64(rng: &mut Rng) -> f64 {
-    loop {
-        let x = any_f64(rng);
-        if x.is_finite() {
-            return x;
-        }
-    }
-}
-
-fn non_finite(rng: &mut Rng) -> f64 {
-    rng.pick(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN])
-}
-
-// ---------------------------------------------------------------- the variable table
-
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-enum Base {
-    Real,
-    Integer,
-    Boolean,
-}
-
-struct Var {
-    name: String,
-    vr: u32,
-    base: Base,
-    causality: Causality,
-    tunable: bool,
-    /// variability = "continuous".
-    continuous: bool,
-    /// An airframe parameter (`AIRFRAME`).
-    airframe: bool,
-    min: Option<f64>,
-    max: Option<f64>,
-    default: f64,
-    /// A continuous-time state (some variable is declared its derivative).
-    is_state: bool,
-    /// An input that takes a first-order derivative.
-    has_slope: bool,
-    /// Seeds of fmi2GetDirectionalDerivative may go on it (a state or a rotor command).
-    known: bool,
-    /// fmi2GetDirectionalDerivative answers for it (a state, derivative or linearized output).
-    unknown: bool,
-}
-
-impl Var {
-    fn settable(&self) -> bool {
-        matches!(self.causality, Causality::Parameter | Causality::Input)
-    }
-}
-
-struct Table {
-    vars: Vec<Var>,
-}
-
-impl Table {
-    fn new() -> Self {
-        let model = Simulator::default();
-        let raw = Simulator::variables();
-        let derivative_of: Vec<&str> = raw.iter().filter_map(|v| v.derivative_of).collect();
-        let vars = raw
-            .iter()
-            .map(|v| {
-                let (base, default) = match v.access {
-                    Access::Real { get, .. } => (Base::Real, get(&model)),
-                    Access::Integer { get, .. } => (Base::Integer, f64::from(get(&model))),
-                    Access::Boolean { get, .. } => (Base::Boolean, if get(&model) { 1.0 } else { 0.0 }),
-                };
-                assert_eq!(
-                    matches!(v.base_type(), BaseType::Real),
-                    base == Base::Real,
-                    "base type of {}",
-                    v.name
-                );
-                Var {
-                    name: v.name.to_string(),
-                    vr: v.value_reference,
-                    base,
-                    causality: v.causality,
-                    tunable: v.variability == Variability::Tunable,
-                    continuous: v.variability == Variability::Continuous,
-                    airframe: v.causality == Causality::Parameter && AIRFRAME.contains(&v.name.as_ref()),
-                    min: v.min,
-                    max: v.max,
-                    default,
-                    is_state: derivative_of.contains(&v.name.as_ref()),
-                    has_slope: v.set_slope.is_some(),
-                    known: matches!(v.slot, Some(Slot::State(_) | Slot::Input(_))),
-                    unknown: matches!(
-                        v.slot,
-                        Some(Slot::State(_) | Slot::Derivative(_) | Slot::Output(_))
-                    ),
-                }
-            })
-            .collect::<Vec<_>>();
-        assert_eq!(vars.iter().filter(|v| v.is_state).count(), NX);
-        assert_eq!(vars.iter().filter(|v| v.airframe).count(), AIRFRAME.len());
-        Self { vars }
-    }
-
-    fn find(&self, base: Base, vr: u32) -> Option<usize> {
-        self.vars.iter().position(|v| v.base == base && v.vr == vr)
-    }
-
-    fn index_of(&self, name: &str) -> usize {
-        self.vars.iter().position(|v| v.name == name).unwrap()
-    }
-
-    fn of(&self, base: Base) -> Vec<usize> {
-        (0..self.vars.len())
-            .filter(|&i| self.vars[i].base == base)
-            .collect()
-    }
-
-    /// A value reference of `base`: mostly a real one, else one that is not.
-    fn vr(&self, rng: &mut Rng, base: Base, valid: bool) -> u32 {
-        if valid {
-            let all = self.of(base);
-            return self.vars[rng.pick(&all)].vr;
-        }
-        loop {
-            let vr = match rng.below(4) {
-                0 => rng.pick(&[u32::MAX, 9999, 60, 99, 112, 222, 324, 1000]),
-                1 => rng.next() as u32,
-                2 => self.vars[rng.below(self.vars.len())].vr, // of another base type, perhaps
-                _ => rng.below(400) as u32,
-            };
-            if self.find(base, vr).is_none() {
-                return vr;
-            }
-        }
-    }
-
-    /// A value `var` accepts (finite, within min/max).
-    fn valid_value(&self, rng: &mut Rng, var: &Var) -> f64 {
-        let (lo, hi) = (var.min.unwrap_or(f64::MIN), var.max.unwrap_or(f64::MAX));
-        match var.base {
-            Base::Boolean => f64::from(rng.pick(&[0, 1, -1, 2, i32::MIN, i32::MAX])),
-            Base::Integer => {
-                let (lo, hi) = (lo.max(f64::from(i32::MIN)), hi.min(f64::from(i32::MAX)));
-                (lo + rng.below((hi - lo) as usize + 1) as f64).round()
-            }
-            Base::Real => {
-                let plausible = match var.name.as_str() {
-                    // Rarely the largest double: a ramp on it overflows in fmi2DoStep.
-                    n if n.starts_with("motor_speed_cmd") && rng.chance(0.03) => f64::MAX,
-                    n if n.starts_with("motor_speed_cmd") => rng.range(0.0, 450.0),
-                    "roll_ref" | "pitch_ref" => rng.range(-0.3, 0.3),
-                    "yaw_ref" => rng.range(-1.0, 1.0),
-                    "x_ref" | "y_ref" => rng.range(-10.0, 10.0),
-                    "z_ref" => rng.range(0.0, 10.0),
-                    "x0" | "y0" | "roll0" | "pitch0" | "yaw0" => rng.range(-0.5, 0.5),
-                    "z0" => rng.range(0.0, 5.0),
-                    // Around the magnitude limit (1e50 is accepted, above it refused);
-                    // f64::MAX for arm_length and C_T once hung the allocation's SVD.
-                    _ if var.airframe && rng.chance(0.02) => {
-                        rng.pick(&[MAGNITUDE_LIMIT, 1.000_001e50, 1e51, 1e154, f64::MAX])
-                    }
-                    _ if var.default != 0.0 => var.default * rng.range(0.8, 1.25),
-                    _ => rng.range(0.0, 1.0),
-                };
-                let x = match rng.below(10) {
-                    0..=6 => plausible,
-                    7 => rng.pick(&[lo, hi]),
-                    _ => finite_f64(rng),
-                };
-                if x.is_finite() && x >= lo && x <= hi {
-                    x
-                } else if lo > f64::MIN && hi < f64::MAX {
-                    rng.range(lo, hi)
-                } else {
-                    var.default
-                }
-            }
-        }
-    }
-
-    /// A value `var` refuses, if there is one.
-    fn invalid_value(&self, rng: &mut Rng, var: &Var) -> Option<f64> {
-        match var.base {
-            Base::Boolean => None,
-            Base::Integer => {
-                let mut candidates = vec![];
-                if let Some(min) = var.min.filter(|&m| m > f64::from(i32::MIN)) {
-                    candidates.extend([min - 1.0, f64::from(i32::MIN)]);
-                }
-                if let Some(max) = var.max.filter(|&m| m < f64::from(i32::MAX)) {
-                    candidates.extend([max + 1.0, f64::from(i32::MAX)]);
-                }
-                (!candidates.is_empty()).then(|| rng.pick(&candidates))
-            }
-            Base::Real => Some(match (rng.below(3), var.min, var.max) {
-                (0, Some(min), _) if min > f64::MIN => min - min.abs().max(1.0) * rng.range(1e-3, 10.0),
-                (1, _, Some(max)) => max + max.abs().max(1.0) * rng.range(1e-3, 10.0),
-                _ => non_finite(rng),
-            }),
-        }
-    }
-}
 
 // ---------------------------------------------------------------- the reference model
 
@@ -624,65 +328,6 @@ fn deviation(f: F, kind: Kind, st: St) -> Option<&'static str> {
     }
 }
 
-/// What the model must know about the last initialization: the cost of a step.
-#[derive(Clone, Copy, Debug)]
-struct InitInfo {
-    controlled: bool,
-    /// Controller sample period (s).
-    period: f64,
-    /// RK4 sub-step (s).
-    max_step: f64,
-    /// IMU sample period (s); 0: no clock of its own.
-    imu_period: f64,
-}
-
-impl InitInfo {
-    const WORST: Self = Self {
-        controlled: true,
-        period: 1e-5,
-        max_step: 1e-6,
-        imu_period: 1e-6,
-    };
-
-    /// The shortest period of the sample clocks that run (s).
-    fn event_period(&self) -> f64 {
-        let controller = if self.controlled {
-            self.period
-        } else {
-            f64::INFINITY
-        };
-        let imu = if self.imu_period > 0.0 {
-            self.imu_period
-        } else {
-            f64::INFINITY
-        };
-        controller.min(imu)
-    }
-
-    /// Whether time events come (the controller's or the IMU's samples).
-    fn sampled(&self) -> bool {
-        self.controlled || self.imu_period > 0.0
-    }
-
-    /// Whether a step ending at `end` is refused because a sample period is
-    /// below the resolution of the time there.
-    fn unresolved_at(&self, end: f64) -> bool {
-        let unresolved = |period: f64| (end + period) - end <= 0.5 * period;
-        (self.controlled && unresolved(self.period)) || (self.imu_period > 0.0 && unresolved(self.imu_period))
-    }
-
-    /// The work of a step of `h` seconds as the README counts it: RK4
-    /// sub-steps plus controller samples.
-    fn work(&self, h: f64) -> f64 {
-        let imu = if self.imu_period > 0.0 {
-            h / self.imu_period
-        } else {
-            0.0
-        };
-        h / self.max_step + if self.controlled { h / self.period } else { 0.0 } + imu
-    }
-}
-
 /// What the model knows of one instance; what fmi2GetFMUstate saves.
 #[derive(Clone, Debug)]
 struct Snap {
@@ -780,29 +425,6 @@ struct Saved {
 struct Blob {
     bytes: Vec<u8>,
     snap: Snap,
-}
-
-// ---------------------------------------------------------------- watchdog
-
-/// What the watchdog thread sees: the tail of the call sequence and the
-/// start of the call under way.
-struct Watch {
-    tail: Mutex<VecDeque<String>>,
-    /// Milliseconds since `epoch` at which the current call began; 0 if none.
-    started_ms: AtomicU64,
-    calls: AtomicU64,
-    epoch: Instant,
-    tail_len: usize,
-}
-
-impl Watch {
-    fn tail_text(&self) -> String {
-        let tail = self.tail.lock().unwrap_or_else(|e| e.into_inner());
-        tail.iter().fold(String::new(), |mut s, line| {
-            let _ = writeln!(s, "    {line}");
-            s
-        })
-    }
 }
 
 // ---------------------------------------------------------------- the driver
@@ -1677,20 +1299,12 @@ impl Fuzz {
     /// earlier check (z0 < 0 with ground contact) speaks first.
     fn too_large(&self, i: usize) -> Option<Expect> {
         let values = self.insts[i].m.values.as_ref()?;
-        let table = &self.table;
-        let name = table
-            .vars
-            .iter()
-            .zip(values)
-            .find(|(v, x)| v.airframe && x.abs() > MAGNITUDE_LIMIT)
-            .map(|(v, _)| v.name.clone())?;
-        let ground = values[table.index_of("ground_contact")] != 0.0;
-        let z0_first = ground && values[table.index_of("z0")] < 0.0;
+        let (name, says) = self.table.too_large(values)?;
         let why = format!("an airframe parameter ({name}, perhaps others) exceeds 1e50 in magnitude");
-        Some(if z0_first {
-            Expect::error(why)
-        } else {
+        Some(if says {
             Expect::refusal(why, &["exceeds 1e50"])
+        } else {
+            Expect::error(why)
         })
     }
 
@@ -2780,48 +2394,7 @@ impl Fuzz {
 
     fn op_set_continuous_states(&mut self, i: usize) {
         let illegal = self.gate(SetContinuousStates, i);
-        let rng = &mut self.rng;
-        let (n, is_null) = match rng.below(12) {
-            0 => (NX - 1, false),
-            1 => (NX + 1, false),
-            2 => (0, true),
-            3 => (NX, true),
-            4 => (usize::MAX, true),
-            _ => (NX, false),
-        };
-        let mut x: Vec<f64> = (0..n.min(NX + 1))
-            .map(|k| match k {
-                0..=2 => rng.range(-20.0, 20.0),
-                3..=5 => rng.range(-5.0, 5.0),
-                6 => rng.range(0.5, 1.0),
-                7..=9 => rng.range(-0.3, 0.3),
-                _ => rng.range(-2.0, 2.0),
-            })
-            .collect();
-        let finite = match rng.below(9) {
-            0 if !x.is_empty() => {
-                let k = rng.below(x.len());
-                x[k] = non_finite(rng);
-                false
-            }
-            1 if !x.is_empty() => {
-                let k = rng.below(x.len());
-                x[k] = finite_f64(rng);
-                true
-            }
-            2 => {
-                x.iter_mut().for_each(|v| *v = 0.0);
-                true
-            }
-            // The quaternion scaled around the refusal threshold (norm 1e-12),
-            // to a denormal, or so far that its norm overflows.
-            3 if x.len() >= 10 => {
-                let scale = rng.pick(&[1e-14, 1e-13, 1e-11, 1e-6, 5e-324, 1e200]);
-                x[6..10].iter_mut().for_each(|q| *q *= scale);
-                true
-            }
-            _ => true,
-        };
+        let (x, n, is_null, finite) = gen_states(&mut self.rng);
         let c = self.insts[i].c;
         self.begin(format!(
             "fmi2SetContinuousStates(i{}, {}{:?}, nx={n})",
@@ -2832,14 +2405,7 @@ impl Fuzz {
         // SAFETY: NULL or `n` elements.
         let status = unsafe { fmi2SetContinuousStates(c, if is_null { null() } else { x.as_ptr() }, n) };
         // A quaternion of zero norm (below 1e-12) is no attitude: refused.
-        // Its largest component decides, away from the threshold: norm <= 2 max|q|.
-        let largest = if x.len() >= 10 {
-            x[6..10].iter().fold(0.0f64, |m, q| m.max(q.abs()))
-        } else {
-            1.0
-        };
-        let zero_quaternion = largest <= 0.5e-12;
-        let near_zero = !zero_quaternion && largest <= 1e-12;
+        let (zero_quaternion, near_zero) = zero_quaternion(&x);
         let expect = illegal.unwrap_or_else(|| {
             if n != NX || is_null || !finite {
                 Expect::error("wrong nx, NULL, or a non-finite state")
@@ -3305,37 +2871,6 @@ const CATEGORY_C: [&CStr; 6] = [
     c"logAll",
 ];
 
-/// 64-bit FNV-1a (written here, not taken from the crate).
-fn fnv1a64(bytes: &[u8]) -> u64 {
-    fnv1a64_from(0xcbf2_9ce4_8422_2325, bytes)
-}
-
-/// FNV-1a of `bytes`, continuing from `hash`.
-fn fnv1a64_from(hash: u64, bytes: &[u8]) -> u64 {
-    bytes.iter().fold(hash, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
-
-/// FNV-1a of a call's description without the pointers in it ("0x..."),
-/// which differ from run to run.
-fn digest_text(mut hash: u64, text: &str) -> u64 {
-    let bytes = text.as_bytes();
-    let mut k = 0;
-    while k < bytes.len() {
-        hash = (hash ^ u64::from(bytes[k])).wrapping_mul(0x0000_0100_0000_01b3);
-        if bytes[k] == b'0' && bytes.get(k + 1) == Some(&b'x') {
-            k += 2;
-            while k < bytes.len() && bytes[k].is_ascii_hexdigit() {
-                k += 1;
-            }
-        } else {
-            k += 1;
-        }
-    }
-    hash
-}
-
 /// The `FMI_FUZZ_STRICT=...` part of a command that reproduces a run.
 fn strict_env(strict: &str) -> String {
     if strict.is_empty() {
@@ -3343,10 +2878,6 @@ fn strict_env(strict: &str) -> String {
     } else {
         format!(" FMI_FUZZ_STRICT={strict}")
     }
-}
-
-fn env<T: std::str::FromStr>(name: &str) -> Option<T> {
-    std::env::var(name).ok().and_then(|v| v.trim().parse().ok())
 }
 
 /// The rare paths a run must reach (each counted by `Fuzz::reach`, asserted
