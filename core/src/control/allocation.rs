@@ -31,7 +31,7 @@
 //! only when `A^+ u` is out of range, so the usual path is one 6x4 product. Without a two-dimensional null space (e.g. `C_tau = 0`,
 //! a zero yaw row), the factors are found in closed form along `A^+ u` alone.
 
-use nalgebra::{SMatrix, SVector, Vector2, Vector3};
+use nalgebra::{SMatrix, SVector, Vector2, Vector3, SVD};
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Allocation, Wrench, ROTOR_COUNT};
@@ -41,6 +41,10 @@ type NullBasis = SMatrix<f64, ROTOR_COUNT, 2>;
 
 /// Constraint violations below this fraction of w_max^2 count as satisfied.
 const FEASIBILITY_TOLERANCE: f64 = 1e-10;
+
+/// Iterations the allocation's SVD may take before it gives up, far more
+/// than the 4 x 6 matrix of an ordinary airframe needs.
+const SVD_MAX_ITERATIONS: usize = 10_000;
 
 /// Result of one allocation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -110,9 +114,15 @@ impl ControlAllocator {
 
     fn for_matrix(matrix: SMatrix<f64, 4, ROTOR_COUNT>, speed_max: f64, degraded: bool) -> Self {
         let largest = matrix.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
-        let mut pinv = matrix
-            .pseudo_inverse(largest * 1e-12)
-            .unwrap_or_else(|_| SMatrix::<f64, ROTOR_COUNT, 4>::zeros());
+        // nalgebra's `pseudo_inverse` iterates its SVD until it converges,
+        // which on some finite but extreme matrices (entries spanning the
+        // whole range of f64) is never: the FMU call would hang. The same SVD
+        // (its default tolerance, so the same result wherever it converges)
+        // with a bounded number of iterations gives up instead, and the
+        // allocation then commands nothing.
+        let mut pinv = SVD::try_new_unordered(matrix, true, true, 5.0 * f64::EPSILON, SVD_MAX_ITERATIONS)
+            .and_then(|svd| svd.pseudo_inverse(largest * 1e-12).ok())
+            .unwrap_or_else(SMatrix::<f64, ROTOR_COUNT, 4>::zeros);
         if degraded {
             // A lost rotor makes exact zeros (the lost rotor, often the one
             // opposite) that the SVD returns as round-off of either sign; left
