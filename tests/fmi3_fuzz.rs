@@ -106,22 +106,7 @@ const REPRO_CALLS: u64 = 30_000;
 /// Where the FMU disagrees with the FMI 3.0 standard. In the default mode the
 /// model accepts the FMU's behaviour in exactly these cases (and counts
 /// them); `FMI3_FUZZ_STRICT` checks the standard there instead.
-const KNOWN: &[(&str, &str)] = &[(
-    "E1",
-    "after a call that returns fmi3Error the instance stays in its state (for a call not allowed in the \
-         state or an illegal argument), or goes to a state 'Error' (a step refused by the work limit or for \
-         a sample period below the resolution of the time); the standard (2.3, super state FMU State \
-         Settable): 'If any function called in super state FMU State Settable returns fmi3Error, the FMU \
-         enters state Terminated'. E.g. fmi3InstantiateCoSimulation, fmi3ExitInitializationMode (fmi3Error: \
-         not allowed in Instantiated), fmi3EnterInitializationMode(startTime 0): expected fmi3Error \
-         (Terminated), returns fmi3OK",
-),
-    (
-        "N1",
-        "fmi3InstantiateModelExchange or fmi3InstantiateCoSimulation with instanceName \" \\t \" (white space only) \
-         and the right instantiationToken: the standard (2.3: instanceName 'must be a non empty string (in other \
-         words, must have at least one character that is not a white space)') expects NULL; returns an instance",
-    ),
+const KNOWN: &[(&str, &str)] = &[
     (
         "S1",
         "Model Exchange: fmi3InstantiateModelExchange, fmi3EnterInitializationMode, fmi3ExitInitializationMode \
@@ -163,13 +148,6 @@ const KNOWN: &[(&str, &str)] = &[(
          fmi3GetClock(n = 0) in Instantiated); the standard allows fmi3Get/SetClock in Event Mode only, \
          fmi3GetInterval*/fmi3SetInterval* in Initialization and Event Mode, fmi3Get/SetShift* in Initialization \
          Mode (2.2.9, 2.3): expected fmi3Error. (With value references, every call is refused: no clocks.)",
-    ),
-    (
-        "A1",
-        "fmi3GetAdjointDerivative with nKnowns = 0 checks no unknown: e.g. in Event Mode, \
-         fmi3GetAdjointDerivative(unknowns [370], nUnknowns 1, knowns NULL, 0, seed [1.0], 1, sensitivity NULL, 0) \
-         with 370 no Float64 value reference (or with an unknown that is no linearized output) returns fmi3OK; an \
-         illegal argument, expected fmi3Error (fmi3GetDirectionalDerivative refuses the same unknowns)",
     ),
     (
         "L1",
@@ -348,9 +326,10 @@ enum Kind {
 /// The states an instance of this FMU can reach. Configuration and
 /// Reconfiguration Mode are not (no structural parameters), Intermediate
 /// Update Mode is not (no intermediate update), Event Mode is not in
-/// Co-Simulation (hasEventMode="false"); Fatal only after a panic. `Error`
-/// is where the FMU goes after some refusals (KNOWN E1): the standard's
-/// Terminated, so the standard allows there what it allows in Terminated.
+/// Co-Simulation (hasEventMode="false"); Fatal only after a panic. `Error`,
+/// the shared instance's state after a refused step, is never reached
+/// through FMI 3.0, where every fmi3Error ends in Terminated; the standard
+/// would allow there what it allows in Terminated.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, PartialOrd, Ord, Hash)]
 enum St {
     Instantiated,
@@ -390,7 +369,9 @@ impl St {
     fn reachable(kind: Kind, st: St) -> bool {
         match kind {
             Kind::Me => !matches!(st, St::Step | St::Error),
-            Kind::Cs => !matches!(st, St::Event | St::Continuous),
+            // Every fmi3Error ends in Terminated: nothing reaches `Error`
+            // (kept for FMU states that name it).
+            Kind::Cs => !matches!(st, St::Event | St::Continuous | St::Error),
         }
     }
 }
@@ -580,9 +561,6 @@ struct Expect {
     why: String,
     /// On fmi3Error: some message of status fmi3Error contains all of these.
     says: Vec<String>,
-    /// On fmi3Error, the FMU (KNOWN E1) goes to its state Error (a refusal
-    /// inside the model's step), rather than staying where it was.
-    to_error: bool,
 }
 
 impl Expect {
@@ -591,7 +569,6 @@ impl Expect {
             allowed: allowed.to_vec(),
             why: why.into(),
             says: vec![],
-            to_error: false,
         }
     }
     fn only(status: S, why: impl Into<String>) -> Self {
@@ -839,16 +816,10 @@ impl Fuzz {
     }
 
     /// After an fmi3Error on instance `i` (whose call was legal or not): the
-    /// standard's Terminated, or (KNOWN E1) what the FMU does.
-    fn after_error(&mut self, i: usize, to_error: bool) {
-        if self.strict("E1") {
-            self.insts[i].m.st = St::Terminated;
-            return;
-        }
-        self.known("E1");
-        if to_error {
-            self.insts[i].m.st = St::Error;
-        }
+    /// standard's Terminated (2.3: "If any function called in super state FMU
+    /// State Settable returns fmi3Error, the FMU enters state Terminated").
+    fn after_error(&mut self, i: usize) {
+        self.insts[i].m.st = St::Terminated;
     }
 
     /// Checks a returned status and what was logged, for a call on instance
@@ -875,7 +846,7 @@ impl Fuzz {
             if self.note(key) {
                 if let Some(i) = i {
                     if status == S::Error {
-                        self.after_error(i, expect.to_error);
+                        self.after_error(i);
                     }
                 }
                 return messages;
@@ -896,7 +867,7 @@ impl Fuzz {
             };
             self.check_log(f, status, &messages, enabled, error_off, &expect.says);
             if status == S::Error {
-                self.after_error(i, expect.to_error);
+                self.after_error(i);
             }
         }
         messages
@@ -1074,7 +1045,30 @@ impl Fuzz {
             return self.op_version();
         }
         let i = self.rng.below(self.insts.len());
-        let f = if self.rng.chance(0.75) {
+        // Every fmi3Error ends in Terminated (2.3): reset often, so that the
+        // instances also live long enough to reach the deeper states.
+        if self.insts[i].m.st == St::Terminated {
+            if self.rng.chance(0.3) {
+                return self.dispatch(F::Reset, i);
+            }
+            // Or back to where a snapshot was taken, often a deeper state.
+            if self.rng.chance(0.5) {
+                return self.dispatch(F::SetFMUState, i);
+            }
+        }
+        // Toward the deeper states, as an importer goes, now and then.
+        let onward = match (self.insts[i].m.kind, self.insts[i].m.st) {
+            (_, St::Instantiated) => Some(F::EnterInitializationMode),
+            (_, St::Init) => Some(F::ExitInitializationMode),
+            (Kind::Me, St::Event) => Some(F::EnterContinuousTimeMode),
+            _ => None,
+        };
+        if let Some(f) = onward.filter(|_| self.rng.chance(0.1)) {
+            return self.dispatch(f, i);
+        }
+        // Deep states are reached rarely: fewer illegal calls there.
+        let deep = matches!(self.insts[i].m.st, St::Event | St::Continuous | St::Step);
+        let f = if self.rng.chance(if deep { 0.92 } else { 0.85 }) {
             let (kind, st) = (self.insts[i].m.kind, self.insts[i].m.st);
             let legal: Vec<F> = ALL
                 .into_iter()
@@ -1271,14 +1265,9 @@ impl Fuzz {
         // Co-Simulation: eventModeUsed needs hasEventMode = true; intermediate
         // variables need intermediateUpdate = "true" (none has it).
         let refused_cs = f == InstantiateCoSimulation && (event_mode_used || n_intermediate > 0);
-        let mut expect_null = f == InstantiateScheduledExecution || !name_ok || !token_ok || refused_cs;
+        let expect_null = f == InstantiateScheduledExecution || !name_ok || !token_ok || refused_cs;
         if blank && name.is_some() && token_ok && !refused_cs && f != InstantiateScheduledExecution {
             self.reach("an instance name of white space only");
-            if !self.strict("N1") {
-                // The FMU accepts it (KNOWN N1).
-                self.known("N1");
-                expect_null = false;
-            }
         }
         let status = if c.is_null() { S::Error } else { S::OK };
         self.tally(f, status);
@@ -2459,12 +2448,6 @@ impl Fuzz {
             && refs_real(&known)
             && seeds.iter().all(|s| s.is_finite());
         let fits = basic && unknown_fits && known_fits;
-        let a1 = adjoint
-            && n_known == 0
-            && counts
-            && !nulls
-            && seeds.iter().all(|s| s.is_finite())
-            && !(refs_real(&unknown) && unknown_fits);
         let c = self.insts[i].c;
         self.begin(format!(
             "{}(i{}, unknowns n={n_unknown}{unknown:?}{}, knowns n={n_known}{known:?}{}, seed n={n_seed}{seeds:?}{}, \
@@ -2494,14 +2477,9 @@ impl Fuzz {
                 )
             }
         };
-        let a1 = a1 && illegal.is_none() && {
-            self.known("A1");
-            !self.strict("A1")
-        };
+
         let expect = illegal.unwrap_or_else(|| {
-            if a1 {
-                Expect::ok()
-            } else if !counts {
+            if !counts {
                 Expect::error("nSeed or nSensitivity does not match the (scalar) variables")
             } else if !basic {
                 Expect::error("NULL array, unknown reference or non-finite seed")
@@ -2967,21 +2945,15 @@ impl Fuzz {
             } else if stop_ok == Some(false) {
                 Expect::refusal("past stopTime", &["stopTime"])
             } else if too_long(h) {
-                Expect {
-                    to_error: true,
-                    ..Expect::refusal(
-                        "more than 1e8 sub-steps and samples",
-                        &["use shorter communication steps"],
-                    )
-                }
+                Expect::refusal(
+                    "more than 1e8 sub-steps and samples",
+                    &["use shorter communication steps"],
+                )
             } else if resolution {
-                Expect {
-                    to_error: true,
-                    ..Expect::refusal(
-                        "a sample period below the resolution of the time",
-                        &["below the resolution"],
-                    )
-                }
+                Expect::refusal(
+                    "a sample period below the resolution of the time",
+                    &["below the resolution"],
+                )
             } else {
                 Expect::ok()
             }

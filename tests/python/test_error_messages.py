@@ -481,7 +481,7 @@ def test_instantiate_with_null_guid_or_bad_name(lib, model_description):
     assert log == [(ERROR, "fmi2Instantiate: fmuGUID is NULL")]
     log.clear()
     assert lib.fmi2Instantiate(b"\xff\xfe", CS, model_description.guid.encode(), b"", address, 0, 0) is None
-    assert log == [(ERROR, "fmi2Instantiate: instanceName is NULL or empty")]
+    assert log == [(ERROR, "fmi2Instantiate: instanceName is NULL, empty or white space only")]
 
 
 def test_a_failed_step_leaves_the_instance_in_error(make, vrs):

@@ -36,8 +36,9 @@ pub unsafe fn instantiate<M: FmuModel>(
             logger.log(Status::Error, &format!("{function}: {reason}"));
             None
         };
-        if name.is_empty() {
-            return fail("instanceName is NULL or empty".into());
+        // "at least one character that is not a white space" (both standards).
+        if name.trim().is_empty() {
+            return fail("instanceName is NULL, empty or white space only".into());
         }
         let offered = M::INFO.interfaces;
         let offers = match interface {

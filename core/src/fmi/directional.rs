@@ -75,6 +75,8 @@ impl<M: FmuModel> Instance<M> {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> CallResult {
+        // Every unknown is checked, also when there is no known to seed.
+        self.get_directional_derivative(unknown, &[], &[], &mut vec![0.0; unknown.len()])?;
         for (&vr, &s) in unknown.iter().zip(seed) {
             if !s.is_finite() {
                 let v = self.find(BaseType::Real, vr)?;

@@ -17,12 +17,15 @@ use crate::fmi::fmu_state::SerializableModel;
 use crate::fmi::guard::guard;
 use crate::fmi::instance::{error, CallResult, Failure, Instance};
 use crate::fmi::logger::Logger;
-use crate::fmi::states::Interface;
+use crate::fmi::states::{Interface, State};
 use crate::variables::{Access, BaseType, FmuModel};
 
 /// Runs `body` on the instance behind `instance` in the shared guard (state
 /// check with FMI 3.0's table, failure logged as "fmi3Xxx: reason", panic
-/// turned into fmi3Fatal).
+/// turned into fmi3Fatal). A call that fails with fmi3Error leaves the
+/// instance in Terminated, as FMI 3.0 says (2.3, "If any function called in
+/// super state FMU State Settable returns fmi3Error, the FMU enters state
+/// Terminated"): from there fmi3Reset, fmi3SetFMUState or the getters.
 ///
 /// # Safety
 /// `instance` must be NULL or an instance that fmi3Instantiate* of this
@@ -34,7 +37,14 @@ unsafe fn with_instance<M: FmuModel>(
     call: Call,
     body: impl FnOnce(&mut Instance<M>) -> CallResult,
 ) -> fmi3Status {
-    guard::<M, Call>(instance, call, body)
+    let status = guard::<M, Call>(instance, call, body);
+    if status == fmi3Status::Error {
+        // SAFETY: as for the guard, which has returned: no borrow is alive.
+        if let Some(inst) = unsafe { (instance as *mut Instance<M>).as_mut() } {
+            inst.state = State::Terminated;
+        }
+    }
+    status
 }
 
 /// An fmi3Boolean from the importer: any nonzero byte is true.
