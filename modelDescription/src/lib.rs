@@ -1,10 +1,13 @@
-//! Serde types for the FMI 2.0 model description (`modelDescription.xml`) and
-//! their rendering to XML with quick-xml.
+//! Serde types for the model description (`modelDescription.xml`) and its
+//! rendering to XML with quick-xml, as FMI 2.0 ([`to_xml`]) and as FMI 3.0
+//! ([`to_xml_fmi3`]) from the same model.
 //!
 //! Field names are Rust-style; serde renames map them to the attribute and element
-//! names of the FMI 2.0 schema (`fmi2ModelDescription.xsd`). Optional attributes are
-//! `Option`s and are omitted when `None`, so the schema's defaults apply. Children are
-//! declared in the order the schema requires.
+//! names of the FMI 2.0 schema (`fmi2ModelDescription.xsd`). What FMI 3.0 names or
+//! lays out differently is translated by its rendering ([`fmi3`]), except the
+//! interface elements: their capability flags differ, so each version has its own
+//! types. Optional attributes are `Option`s and are omitted when `None`, so the
+//! schema's defaults apply. Children are declared in the order the schema requires.
 //!
 //! ```
 //! use model_description::*;
@@ -20,11 +23,15 @@
 //! };
 //! let xml = to_xml(&md).unwrap();
 //! assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription"));
+//! let fmi3 = to_xml_fmi3(&md).unwrap();
+//! assert!(fmi3.contains("<Float64 name=\"time\" valueReference=\"0\" causality=\"independent\""));
 //! ```
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 mod capabilities;
+mod document;
+pub mod fmi3;
 mod model;
 mod render;
 mod structure;
@@ -32,12 +39,12 @@ mod types;
 mod units;
 mod variables;
 
-pub use capabilities::{FlagError, FlagValue};
+pub use capabilities::{fmi3_counterpart, Counterpart, FlagError, FlagValue};
 pub use model::{
     Category, CoSimulation, DefaultExperiment, FmiModelDescription, FmiVersion, LogCategories, ModelExchange,
     VariableNamingConvention,
 };
-pub use render::{format_f64, to_xml, Error};
+pub use render::{format_f64, to_xml, to_xml_fmi3, Error};
 pub use structure::{DependencyKind, ModelStructure, Unknown};
 pub use types::{EnumerationType, IntegerType, Item, RealType, SimpleType, SimpleTypeKind, TypeDefinitions};
 pub use units::{BaseUnit, DisplayUnit, Unit, UnitDefinitions};

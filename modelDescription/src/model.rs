@@ -1,77 +1,66 @@
 //! The root element and its small children: interface capabilities, log categories,
 //! default experiment.
 
+use std::fmt;
+
 use serde::Serialize;
 
 use crate::render::opt_f64;
-use crate::{ModelStructure, ModelVariables, TypeDefinitions, UnitDefinitions};
+use crate::{fmi3, ModelStructure, ModelVariables, TypeDefinitions, UnitDefinitions};
 
-/// Root element `fmiModelDescription` of an FMI 2.0 model description.
+/// Root element `fmiModelDescription`: the model that [`to_xml`](crate::to_xml) renders
+/// as FMI 2.0 and [`to_xml_fmi3`](crate::to_xml_fmi3) as FMI 3.0.
 ///
-/// Children are serialized in the schema's order; `VendorAnnotations` and
-/// `SourceFiles` are not supported.
-#[derive(Debug, Clone, PartialEq, Default, Serialize)]
-#[serde(rename = "fmiModelDescription")]
+/// Most of it means the same in both versions. The version-specific parts are named
+/// so: FMI 2.0's `guid` is FMI 3.0's `instantiationToken`, `numberOfEventIndicators`
+/// is FMI 2.0 only, and the interface elements have their own types per version
+/// because their capability flags differ. Children are serialized in the schema's
+/// order; `VendorAnnotations` and `SourceFiles` are not supported.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct FmiModelDescription {
-    /// `fmiVersion`, always `"2.0"`.
-    #[serde(rename = "@fmiVersion")]
-    pub fmi_version: FmiVersion,
     /// `modelName` (required).
-    #[serde(rename = "@modelName")]
     pub model_name: String,
-    /// `guid` (required), e.g. `"{8c4e810f-3df3-4a00-8276-176fa3c9f9e0}"`.
-    #[serde(rename = "@guid")]
+    /// `guid` (required) of FMI 2.0, e.g. `"{8c4e810f-3df3-4a00-8276-176fa3c9f9e0}"`;
+    /// FMI 3.0 writes the same string as `instantiationToken`.
     pub guid: String,
     /// `description`.
-    #[serde(rename = "@description", skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
     /// `author`.
-    #[serde(rename = "@author", skip_serializing_if = "Option::is_none")]
     pub author: Option<String>,
     /// `version` of the model.
-    #[serde(rename = "@version", skip_serializing_if = "Option::is_none")]
     pub version: Option<String>,
     /// `copyright`.
-    #[serde(rename = "@copyright", skip_serializing_if = "Option::is_none")]
     pub copyright: Option<String>,
     /// `license`.
-    #[serde(rename = "@license", skip_serializing_if = "Option::is_none")]
     pub license: Option<String>,
     /// `generationTool`.
-    #[serde(rename = "@generationTool", skip_serializing_if = "Option::is_none")]
     pub generation_tool: Option<String>,
     /// `generationDateAndTime`, an `xs:dateTime` such as `"2026-01-01T00:00:00Z"`.
-    #[serde(rename = "@generationDateAndTime", skip_serializing_if = "Option::is_none")]
     pub generation_date_and_time: Option<String>,
     /// `variableNamingConvention` (schema default: flat).
-    #[serde(rename = "@variableNamingConvention", skip_serializing_if = "Option::is_none")]
     pub variable_naming_convention: Option<VariableNamingConvention>,
-    /// `numberOfEventIndicators`.
-    #[serde(rename = "@numberOfEventIndicators", skip_serializing_if = "Option::is_none")]
+    /// `numberOfEventIndicators` (FMI 2.0 only: FMI 3.0 lists the event indicators in
+    /// `ModelStructure`, see [`ModelStructure::event_indicators`]).
     pub number_of_event_indicators: Option<u32>,
-    /// `ModelExchange` element, present if the FMU supports Model Exchange.
-    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    /// FMI 2.0 `ModelExchange` element, present if the FMU supports Model Exchange.
     pub model_exchange: Option<ModelExchange>,
-    /// `CoSimulation` element, present if the FMU supports Co-Simulation.
-    #[serde(rename = "CoSimulation", skip_serializing_if = "Option::is_none")]
+    /// FMI 2.0 `CoSimulation` element, present if the FMU supports Co-Simulation.
     pub co_simulation: Option<CoSimulation>,
+    /// FMI 3.0 `ModelExchange` element.
+    pub fmi3_model_exchange: Option<fmi3::ModelExchange>,
+    /// FMI 3.0 `CoSimulation` element.
+    pub fmi3_co_simulation: Option<fmi3::CoSimulation>,
     /// `UnitDefinitions`: every unit and display unit used must be defined here.
-    #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
     pub unit_definitions: Option<UnitDefinitions>,
-    /// `TypeDefinitions`: types referenced by `declaredType`.
-    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
+    /// `TypeDefinitions`: types referenced by `declaredType` (FMI 2.0 only here).
     pub type_definitions: Option<TypeDefinitions>,
     /// `LogCategories` the FMU's logger uses.
-    #[serde(rename = "LogCategories", skip_serializing_if = "Option::is_none")]
     pub log_categories: Option<LogCategories>,
     /// `DefaultExperiment`.
-    #[serde(rename = "DefaultExperiment", skip_serializing_if = "Option::is_none")]
     pub default_experiment: Option<DefaultExperiment>,
     /// `ModelVariables` (required, at least one variable).
-    #[serde(rename = "ModelVariables")]
     pub model_variables: ModelVariables,
     /// `ModelStructure` (required).
-    #[serde(rename = "ModelStructure")]
     pub model_structure: ModelStructure,
 }
 
@@ -86,13 +75,31 @@ impl FmiModelDescription {
     }
 }
 
-/// Value of the `fmiVersion` attribute; this crate only writes FMI 2.0.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+/// An FMI version: the value of the `fmiVersion` attribute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize)]
 pub enum FmiVersion {
     /// `"2.0"`.
     #[default]
     #[serde(rename = "2.0")]
     V2_0,
+    /// `"3.0"`.
+    #[serde(rename = "3.0")]
+    V3_0,
+}
+
+impl FmiVersion {
+    /// Both versions, oldest first.
+    pub const ALL: [FmiVersion; 2] = [Self::V2_0, Self::V3_0];
+}
+
+impl fmt::Display for FmiVersion {
+    /// As `fmiVersion` writes it: `2.0`, `3.0`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::V2_0 => "2.0",
+            Self::V3_0 => "3.0",
+        })
+    }
 }
 
 /// Value of `variableNamingConvention`.
@@ -105,7 +112,7 @@ pub enum VariableNamingConvention {
     Structured,
 }
 
-/// `ModelExchange` element: the FMU's Model Exchange interface and capability flags.
+/// FMI 2.0 `ModelExchange` element: the FMU's Model Exchange interface and capability flags.
 ///
 /// Flags left `None` are omitted, which means `false` per the schema.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize)]
@@ -158,7 +165,7 @@ impl ModelExchange {
     }
 }
 
-/// `CoSimulation` element: the FMU's Co-Simulation interface and capability flags.
+/// FMI 2.0 `CoSimulation` element: the FMU's Co-Simulation interface and capability flags.
 ///
 /// Flags left `None` are omitted, which means `false` (or 0) per the schema.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize)]

@@ -6,33 +6,76 @@ use serde::{Serialize, Serializer};
 
 use crate::FmiModelDescription;
 
-/// Error returned by [`to_xml`] when quick-xml cannot serialize the model description.
+/// Error returned by [`to_xml`] and [`to_xml_fmi3`]: quick-xml cannot serialize the
+/// model description, or the model holds something the version cannot express.
 #[derive(Debug)]
-pub struct Error(quick_xml::SeError);
+pub struct Error(Cause);
+
+#[derive(Debug)]
+enum Cause {
+    Xml(quick_xml::SeError),
+    Model(String),
+}
+
+impl Error {
+    /// A model that the version being rendered cannot express, with the reason.
+    pub(crate) fn model(reason: impl Into<String>) -> Self {
+        Self(Cause::Model(reason.into()))
+    }
+}
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "cannot render modelDescription.xml: {}", self.0)
+        match &self.0 {
+            Cause::Xml(e) => write!(f, "cannot render modelDescription.xml: {e}"),
+            Cause::Model(reason) => write!(f, "cannot render modelDescription.xml: {reason}"),
+        }
     }
 }
 
 impl std::error::Error for Error {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        Some(&self.0)
+        match &self.0 {
+            Cause::Xml(e) => Some(e),
+            Cause::Model(_) => None,
+        }
     }
 }
 
-/// Renders `md` as a complete `modelDescription.xml`: the XML declaration, then the
-/// `fmiModelDescription` element indented by two spaces, ending with a newline.
+/// Renders `md` as a complete FMI 2.0 `modelDescription.xml`: the XML declaration,
+/// then the `fmiModelDescription` element indented by two spaces, ending with a newline.
 ///
 /// The output depends only on `md` (same input, same bytes). Attribute values are
 /// escaped (`&`, `<`, `>`, `"`); note that XML parsers normalize a line break inside
-/// an attribute value to a space.
+/// an attribute value to a space. The FMI 3.0 parts of the model
+/// (`fmi3_model_exchange`, `fmi3_co_simulation`, `ModelStructure::event_indicators`,
+/// `ScalarVariable::fmi3_value_reference`) are not written.
 pub fn to_xml(md: &FmiModelDescription) -> Result<String, Error> {
+    write(md)
+}
+
+/// Renders `md` as an FMI 3.0 `modelDescription.xml`, laid out as [`to_xml`] lays
+/// out FMI 2.0, from the same model: `guid` becomes `instantiationToken`, each
+/// variable an element of its type (`Float64`, `Int32`, `Boolean`) with the
+/// attributes inline, `derivative` and `ModelStructure` refer to value references
+/// instead of indices, the interface elements are `fmi3_model_exchange` and
+/// `fmi3_co_simulation`, and `ModelStructure` lists the event indicators.
+///
+/// Fails if two variables share a value reference (FMI 3.0 wants them unique across
+/// all types; see `ScalarVariable::fmi3_value_reference`), or the model has what
+/// this rendering does not support: `TypeDefinitions`, String and Enumeration variables.
+pub fn to_xml_fmi3(md: &FmiModelDescription) -> Result<String, Error> {
+    write(&crate::fmi3::document(md)?)
+}
+
+/// The XML declaration and `document` as the `fmiModelDescription` element.
+fn write(document: &impl Serialize) -> Result<String, Error> {
     let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    let mut ser = quick_xml::se::Serializer::new(&mut xml);
+    // The root name is given here: a document with flattened attributes serializes as a map.
+    let mut ser = quick_xml::se::Serializer::with_root(&mut xml, Some("fmiModelDescription"))
+        .map_err(|e| Error(Cause::Xml(e)))?;
     ser.indent(' ', 2);
-    md.serialize(ser).map_err(Error)?;
+    document.serialize(ser).map_err(|e| Error(Cause::Xml(e)))?;
     xml.push('\n');
     Ok(xml)
 }

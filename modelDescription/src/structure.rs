@@ -1,4 +1,5 @@
-//! `ModelStructure`: outputs, state derivatives and initial unknowns with their dependencies.
+//! `ModelStructure`: outputs, state derivatives, initial unknowns and event indicators
+//! with their dependencies.
 
 use std::fmt;
 
@@ -6,8 +7,10 @@ use serde::{Serialize, Serializer};
 
 use crate::render::opt_list;
 
-/// `ModelStructure` element. Each list is written as its element (`Outputs`,
-/// `Derivatives`, `InitialUnknowns`) holding `Unknown`s, and omitted when empty.
+/// `ModelStructure` element. FMI 2.0 writes each list as its element (`Outputs`,
+/// `Derivatives`, `InitialUnknowns`) holding `Unknown`s, omitted when empty; FMI 3.0
+/// writes one element per unknown (`Output`, `ContinuousStateDerivative`,
+/// `InitialUnknown`, `EventIndicator`) that refers to value references.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize)]
 pub struct ModelStructure {
     /// `Outputs`: exactly the variables with causality output, in index order.
@@ -32,6 +35,11 @@ pub struct ModelStructure {
         skip_serializing_if = "Vec::is_empty"
     )]
     pub initial_unknowns: Vec<Unknown>,
+    /// FMI 3.0 `EventIndicator`s: the variables whose values
+    /// `fmi3GetEventIndicators` returns, in its order (continuous Reals, not initial
+    /// unknowns). FMI 2.0 has only their number, `numberOfEventIndicators`.
+    #[serde(skip)]
+    pub event_indicators: Vec<Unknown>,
 }
 
 /// An `Unknown`: a variable (by 1-based index) and what it depends on.

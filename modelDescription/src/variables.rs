@@ -1,6 +1,6 @@
 //! `ModelVariables`: scalar variables and their typed attributes.
 
-use serde::Serialize;
+use serde::{Serialize, Serializer};
 
 use crate::render::opt_f64;
 
@@ -38,35 +38,85 @@ impl ModelVariables {
 /// .with_initial(Initial::Exact);
 /// # assert_eq!(mass.causality, Some(Causality::Parameter));
 /// ```
-#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct ScalarVariable {
     /// `name` (unique).
-    #[serde(rename = "@name")]
     pub name: String,
-    /// `valueReference` (unique per base type).
-    #[serde(rename = "@valueReference")]
+    /// `valueReference`: in FMI 2.0 unique per base type (Real, Integer, Boolean, String).
     pub value_reference: u32,
+    /// The value reference FMI 3.0 writes, where it is not `value_reference`: FMI 3.0
+    /// wants value references unique across all types, so variables of different
+    /// types that share an FMI 2.0 value reference need their own there.
+    pub fmi3_value_reference: Option<u32>,
     /// `description`.
-    #[serde(rename = "@description", skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
     /// `causality` (schema default: local).
-    #[serde(rename = "@causality", skip_serializing_if = "Option::is_none")]
     pub causality: Option<Causality>,
     /// `variability` (schema default: continuous, which Integer/Boolean/String must not use).
-    #[serde(rename = "@variability", skip_serializing_if = "Option::is_none")]
     pub variability: Option<Variability>,
     /// `initial` (default depends on causality and variability; never on inputs).
-    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
     pub initial: Option<Initial>,
     /// `canHandleMultipleSetPerTimeInstant` (Model Exchange inputs only).
+    pub can_handle_multiple_set_per_time_instant: Option<bool>,
+    /// The type child element (`Real`, `Integer`, ...) of FMI 2.0; in FMI 3.0 the
+    /// element itself (`Float64`, `Int32`, ...), its attributes beside the ones above.
+    pub kind: VariableType,
+}
+
+/// The attributes of a variable that both versions write, with its value reference
+/// in the version being written.
+#[derive(Serialize)]
+pub(crate) struct Attributes<'a> {
+    #[serde(rename = "@name")]
+    name: &'a str,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description", skip_serializing_if = "Option::is_none")]
+    description: Option<&'a String>,
+    #[serde(rename = "@causality", skip_serializing_if = "Option::is_none")]
+    causality: Option<Causality>,
+    #[serde(rename = "@variability", skip_serializing_if = "Option::is_none")]
+    variability: Option<Variability>,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<Initial>,
     #[serde(
         rename = "@canHandleMultipleSetPerTimeInstant",
         skip_serializing_if = "Option::is_none"
     )]
-    pub can_handle_multiple_set_per_time_instant: Option<bool>,
-    /// The type child element (`Real`, `Integer`, ...).
-    #[serde(rename = "$value")]
-    pub kind: VariableType,
+    can_handle_multiple_set_per_time_instant: Option<bool>,
+}
+
+impl<'a> Attributes<'a> {
+    /// The attributes of `v`, with `value_reference` as its value reference.
+    pub(crate) fn of(v: &'a ScalarVariable, value_reference: u32) -> Self {
+        Self {
+            name: &v.name,
+            value_reference,
+            description: v.description.as_ref(),
+            causality: v.causality,
+            variability: v.variability,
+            initial: v.initial,
+            can_handle_multiple_set_per_time_instant: v.can_handle_multiple_set_per_time_instant,
+        }
+    }
+}
+
+/// The FMI 2.0 `ScalarVariable`: the attributes, then the type child.
+impl Serialize for ScalarVariable {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Fmi2<'a> {
+            #[serde(flatten)]
+            attributes: Attributes<'a>,
+            #[serde(rename = "$value")]
+            kind: &'a VariableType,
+        }
+        Fmi2 {
+            attributes: Attributes::of(self, self.value_reference),
+            kind: &self.kind,
+        }
+        .serialize(serializer)
+    }
 }
 
 impl ScalarVariable {
@@ -222,7 +272,8 @@ pub struct RealVariable {
         skip_serializing_if = "Option::is_none"
     )]
     pub start: Option<f64>,
-    /// `derivative`: 1-based index of the state this variable is the derivative of.
+    /// `derivative`: 1-based index of the state this variable is the derivative of
+    /// (FMI 3.0 writes the state's value reference instead).
     #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
     pub derivative: Option<u32>,
     /// `reinit` (Model Exchange states only).

@@ -1,26 +1,12 @@
-//! Renders complete model descriptions, checks the text, and validates them with FMPy
-//! (FMI 2.0 XSD via lxml plus FMPy's own model checks).
+//! Renders complete model descriptions as FMI 2.0, checks the text, and validates them
+//! with FMPy (FMI 2.0 XSD via lxml plus FMPy's own model checks).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
+use common::{assert_fmpy_rejects_a_bad_date, find, parameter, real, validate_with_fmpy};
 use model_description::*;
 
 const AWKWARD: [f64; 4] = [1.355525e-4, 0.1 + 0.2, 1e-300, 6.02e23];
-
-fn real(unit: &str) -> RealVariable {
-    RealVariable {
-        unit: Some(unit.into()),
-        ..Default::default()
-    }
-}
-
-fn parameter(name: &str, vr: u32, kind: impl Into<VariableType>) -> ScalarVariable {
-    ScalarVariable::new(name, vr, kind)
-        .with_causality(Causality::Parameter)
-        .with_variability(Variability::Fixed)
-        .with_initial(Initial::Exact)
-}
 
 /// Co-Simulation description: time, parameters of every type, one input, one output.
 fn co_simulation() -> FmiModelDescription {
@@ -288,12 +274,6 @@ fn model_exchange() -> FmiModelDescription {
     }
 }
 
-/// Position of `needle` in `xml`, panicking with a readable message if absent.
-fn find(xml: &str, needle: &str) -> usize {
-    xml.find(needle)
-        .unwrap_or_else(|| panic!("{needle:?} not found in\n{xml}"))
-}
-
 #[test]
 fn elements_in_schema_order_with_key_attributes() {
     let xml = to_xml(&co_simulation()).unwrap();
@@ -386,59 +366,9 @@ fn awkward_doubles_round_trip() {
     }
 }
 
-const VALIDATE_PY: &str = r#"
-import sys
-from fmpy.model_description import read_model_description
-md = read_model_description(sys.argv[1], validate=True,
-                            validate_variable_names=True, validate_model_structure=True)
-for v in md.modelVariables:
-    if v.type == 'Real' and v.start is not None:
-        print('start', v.name, repr(float(v.start)))
-for name, unknowns in [('output', md.outputs), ('initial', md.initialUnknowns), ('derivative', md.derivatives)]:
-    for u in unknowns:
-        deps = None if u.dependencies is None else ' '.join(d.name for d in u.dependencies)
-        print(name, u.variable.name, repr(deps))
-"#;
-
-/// Writes `md` as `<tmp>/<name>/modelDescription.xml` and runs FMPy's full validation
-/// on it; `None` (with a note) if the venv is missing.
-fn run_fmpy(name: &str, md: &FmiModelDescription) -> Option<(bool, String)> {
-    let python = Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv/bin/python");
-    if !python.exists() {
-        println!("note: {} not found, skipping FMPy validation", python.display());
-        return None;
-    }
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("modelDescription.xml");
-    std::fs::write(&path, to_xml(md).unwrap()).unwrap();
-
-    let output = Command::new(&python)
-        .arg("-c")
-        .arg(VALIDATE_PY)
-        .arg(&path)
-        .output()
-        .unwrap();
-    let report = format!(
-        "{}:\n{}{}",
-        path.display(),
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    Some((output.status.success(), report))
-}
-
-/// Like [`run_fmpy`], but fails the test if FMPy rejects the description; returns FMPy's
-/// report (start values and unknowns), one item per line.
-fn validate_with_fmpy(name: &str, md: &FmiModelDescription) -> Option<String> {
-    let (ok, report) = run_fmpy(name, md)?;
-    assert!(ok, "FMPy rejected {report}");
-    Some(report)
-}
-
 #[test]
 fn co_simulation_passes_fmpy_validation() {
-    let Some(report) = validate_with_fmpy("co_simulation", &co_simulation()) else {
+    let Some(report) = validate_with_fmpy("co_simulation", &to_xml(&co_simulation()).unwrap()) else {
         return;
     };
     for line in [
@@ -463,7 +393,7 @@ fn co_simulation_passes_fmpy_validation() {
 
 #[test]
 fn model_exchange_passes_fmpy_validation() {
-    let Some(report) = validate_with_fmpy("model_exchange", &model_exchange()) else {
+    let Some(report) = validate_with_fmpy("model_exchange", &to_xml(&model_exchange()).unwrap()) else {
         return;
     };
     assert!(report.lines().any(|l| l == "derivative der(x) 'x'"), "{report}");
@@ -471,13 +401,5 @@ fn model_exchange_passes_fmpy_validation() {
 
 #[test]
 fn fmpy_rejects_schema_violations() {
-    // Guards against a validation that always passes: generationDateAndTime must be an xs:dateTime.
-    let md = FmiModelDescription {
-        generation_date_and_time: Some("yesterday".into()),
-        ..model_exchange()
-    };
-    let Some((ok, report)) = run_fmpy("invalid", &md) else {
-        return;
-    };
-    assert!(!ok && report.contains("generationDateAndTime"), "{report}");
+    assert_fmpy_rejects_a_bad_date("invalid", model_exchange(), to_xml);
 }

@@ -250,6 +250,7 @@ pub fn model_description<M: FmuModel>() -> md::FmiModelDescription {
             outputs,
             derivatives,
             initial_unknowns,
+            event_indicators: Vec::new(),
         },
         ..md::FmiModelDescription::new(info.model_name, guid::<M>())
     }
