@@ -3,8 +3,12 @@
 
 use std::collections::HashSet;
 
+use hexacopter::fmus::controller::Controller;
+use hexacopter::fmus::wind::WindField;
 use hexacopter::simulator::Simulator;
-use hexacopter::variables::{guid, Access, FmuModel, UNITS};
+use hexacopter::variables::{
+    fmi2_value_reference, guid, model_description_xml_fmi3, Access, FmuModel, FMI3_BLOCK, UNITS,
+};
 
 #[test]
 fn names_and_value_references_are_unique() {
@@ -62,7 +66,87 @@ fn start_values_lie_within_their_ranges() {
 /// interface changes it, and then this line with it, deliberately.
 #[test]
 fn guid_is_pinned_to_the_interface() {
-    assert_eq!(guid::<Simulator>(), "{684f23ac-7b11-564a-f123-1c414b76b171}");
+    assert_eq!(guid::<Simulator>(), "{0b3821d3-9a25-7504-97e9-3ead672baa85}");
+}
+
+/// FMI 3.0 wants value references unique across all types: each table's
+/// FMI 2.0 numbers stay below the block size, so that the FMI 3.0 numbers
+/// (the type's block plus the FMI 2.0 number) are unique and map back.
+fn fmi3_value_references_are_unique_and_map_back<M: FmuModel>() {
+    let table = M::variables();
+    let mut seen = HashSet::new();
+    for v in &table {
+        assert!(
+            v.value_reference < FMI3_BLOCK,
+            "{} is beyond the FMI 3.0 block",
+            v.name
+        );
+        let fmi3 = v.fmi3_value_reference();
+        assert!(
+            seen.insert(fmi3),
+            "FMI 3.0 value reference {fmi3} of {} taken",
+            v.name
+        );
+        assert_eq!(fmi2_value_reference(v.base_type(), fmi3), Some(v.value_reference));
+    }
+    // The FMI 3.0 rendering checks them too, and refuses what it cannot express.
+    assert!(model_description_xml_fmi3::<M>().contains("fmiVersion=\"3.0\""));
+}
+
+#[test]
+fn every_table_has_unique_fmi3_value_references() {
+    fmi3_value_references_are_unique_and_map_back::<Simulator>();
+    fmi3_value_references_are_unique_and_map_back::<Controller>();
+    fmi3_value_references_are_unique_and_map_back::<WindField>();
+}
+
+/// FMI 3.0 requires exactly one independent variable; each table's is `time`,
+/// Real value reference 0 (free in all three, so no number changed), never settable.
+fn time_is_the_one_independent_variable<M: FmuModel>() {
+    let table = M::variables();
+    let independent: Vec<_> = table.iter().filter(|v| v.independent).collect();
+    assert_eq!(independent.len(), 1);
+    let time = independent[0];
+    assert_eq!(
+        (time.name.as_ref(), time.value_reference, time.unit),
+        ("time", 0, "s")
+    );
+    assert!(!time.is_settable() && matches!(time.access, Access::Real { set: None, .. }));
+}
+
+#[test]
+fn every_table_has_time_as_its_independent_variable() {
+    time_is_the_one_independent_variable::<Simulator>();
+    time_is_the_one_independent_variable::<Controller>();
+    time_is_the_one_independent_variable::<WindField>();
+}
+
+/// The table's event indicators are the ones Model Exchange reports, in its
+/// order: on the ground at rest, and flying.
+#[test]
+fn the_event_indicator_variables_are_the_model_exchange_ones() {
+    let table = Simulator::variables();
+    let getters: Vec<_> = table
+        .iter()
+        .filter(|v| v.event_indicator)
+        .map(|v| match v.access {
+            Access::Real { get, .. } => get,
+            _ => panic!("{} is an event indicator but not Real", v.name),
+        })
+        .collect();
+    assert_eq!(getters.len(), Simulator::EVENT_INDICATOR_COUNT);
+    let mut sim = Simulator::default();
+    FmuModel::initialize(&mut sim, 0.0).unwrap();
+    let mut x = vec![0.0; Simulator::STATE_COUNT];
+    for z in [0.0, 2.5] {
+        FmuModel::continuous_states(&sim, &mut x);
+        x[2] = z;
+        FmuModel::set_continuous_states(&mut sim, &x).unwrap();
+        let mut expected = vec![0.0; Simulator::EVENT_INDICATOR_COUNT];
+        FmuModel::event_indicators(&mut sim, &mut expected);
+        let read: Vec<f64> = getters.iter().map(|get| get(&sim)).collect();
+        assert_eq!(read, expected, "z = {z}");
+    }
 }
 
 /// A UUID in registry format: braces around 8-4-4-4-12 lowercase hex digits.

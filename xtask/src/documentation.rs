@@ -10,9 +10,9 @@ use hexacopter_core::fmus::wind::WindField;
 use hexacopter_core::simulator::Simulator;
 use hexacopter_core::variables::model_description;
 use hexacopter_core::variables::Interfaces;
-use hexacopter_core::variables::{Capability, FmuModel};
+use hexacopter_core::variables::{declared, Capability, FmuModel};
 use model_description::{
-    format_f64, Causality, FmiModelDescription, ScalarVariable, Variability, VariableType,
+    format_f64, Causality, FmiModelDescription, FmiVersion, ScalarVariable, Variability, VariableType,
 };
 
 fn escape(text: &str) -> String {
@@ -97,28 +97,30 @@ impl Table {
 /// Shown for a flag that one of the two elements does not have.
 const NOT_A_FLAG: &str = "n/a";
 
-/// One row per flag name; a flag declared for both interfaces with different
-/// values would be two entries of the capability list and shows both values.
-fn capability_table(capabilities: &[Capability]) -> Table {
+/// The capability table of `version`: one row per flag name, as that version
+/// names it; a flag declared for both interfaces with different values would be
+/// two entries of the capability list and shows both values.
+fn capability_table(capabilities: &[Capability], version: FmiVersion) -> Table {
+    let flags = declared(capabilities, version);
     let mut names: Vec<&str> = Vec::new();
-    for c in capabilities {
-        if !names.contains(&c.flag) {
-            names.push(c.flag);
+    for f in &flags {
+        if !names.contains(&f.name) {
+            names.push(f.name);
         }
     }
     let value = |flag: &str, applies: fn(Interfaces) -> bool| {
-        capabilities
+        flags
             .iter()
-            .find(|c| c.flag == flag && applies(c.interfaces))
-            .map_or(NOT_A_FLAG.to_string(), |c| c.value.to_string())
+            .find(|f| f.name == flag && applies(f.interfaces))
+            .map_or(NOT_A_FLAG.to_string(), |f| f.value.to_string())
     };
     let rows = names
         .iter()
         .map(|&flag| {
-            let meanings: Vec<&str> = capabilities
+            let meanings: Vec<&str> = flags
                 .iter()
-                .filter(|c| c.flag == flag)
-                .map(|c| c.meaning)
+                .filter(|f| f.name == flag)
+                .map(|f| f.meaning)
                 .collect();
             vec![
                 Cell::Code(flag.to_string()),
@@ -129,10 +131,56 @@ fn capability_table(capabilities: &[Capability]) -> Table {
         })
         .collect();
     Table {
-        id: "capabilities",
+        id: capability_block(version),
         header: &["flag", "Model Exchange", "Co-Simulation", "what it means here"],
         rows,
     }
+}
+
+/// The HTML id and the `docs/` block name of `version`'s capability table.
+fn capability_block(version: FmiVersion) -> &'static str {
+    match version {
+        FmiVersion::V2_0 => "capabilities",
+        FmiVersion::V3_0 => "capabilities-fmi3",
+    }
+}
+
+/// The FMI versions a capability list declares flags in: those the FMU is
+/// offered as.
+fn versions_of(capabilities: &[Capability]) -> Vec<FmiVersion> {
+    FmiVersion::ALL
+        .into_iter()
+        .filter(|&v| !declared(capabilities, v).is_empty())
+        .collect()
+}
+
+/// The archive of `version` beside `target/fmu/`, and its binaries' folder.
+fn archive_of(version: FmiVersion, identifier: &str) -> String {
+    match version {
+        FmiVersion::V2_0 => format!("{identifier}.fmu (binaries/linux64)"),
+        FmiVersion::V3_0 => format!("fmi3/{identifier}.fmu (binaries/x86_64-linux)"),
+    }
+}
+
+/// The Capabilities section of an FMU's page: the versions it is offered as,
+/// then each version's flags.
+fn capabilities_html(capabilities: &[Capability], identifier: &str) -> String {
+    let versions = versions_of(capabilities);
+    let offered: Vec<String> = versions
+        .iter()
+        .map(|&v| format!("FMI {v} as <code>{}</code>", escape(&archive_of(v, identifier))))
+        .collect();
+    let mut out = format!(
+        "<h2>Capabilities</h2>\n<p>Offered as {}: the same binary, variable table and GUID \
+         (<code>instantiationToken</code> in FMI 3.0), every variable under the same name and with the same \
+         value reference, except that FMI 3.0, whose value references are unique across types, adds 1000 to \
+         those of the Integer (Int32) variables and 2000 to those of the Boolean ones.</p>\n",
+        offered.join(" and ")
+    );
+    for v in versions {
+        out += &format!("<h3>FMI {v}</h3>\n{}", capability_table(capabilities, v).html());
+    }
+    out
 }
 
 /// The continuous states in the order of the state vector (the order of
@@ -404,7 +452,11 @@ pub fn markdown_blocks<M: FmuModel>() -> Vec<(&'static str, String)> {
         blocks.push(("locals", variables("locals", Causality::Local)));
     }
     blocks.push(("dependencies", dependency_table(&md).markdown()));
-    blocks.push(("capabilities", capability_table(M::INFO.capabilities).markdown()));
+    blocks.push(("independent", variables("independent", Causality::Independent)));
+    for version in FmiVersion::ALL {
+        let table = capability_table(M::INFO.capabilities, version);
+        blocks.push((capability_block(version), table.markdown()));
+    }
     if !md.model_structure.derivatives.is_empty() {
         blocks.push(("states", state_table::<M>(&md).markdown()));
     }
@@ -480,9 +532,9 @@ rotor drag in a wind input, external force and torque inputs, rotor health input
 IMU with a seeded noise model. See <code>docs/conventions.md</code> for the equations.</p>
 
 <h2>Interfaces</h2>
-<p>One binary offers both FMI 2.0 interfaces:</p>
+<p>One binary offers both interfaces, in FMI 2.0 and in FMI 3.0:</p>
 <ul>
-<li><b>Co-Simulation</b>: <code>fmi2DoStep</code> integrates with classical RK4 in sub-steps of at most
+<li><b>Co-Simulation</b>: <code>fmi2DoStep</code> (<code>fmi3DoStep</code>) integrates with classical RK4 in sub-steps of at most
 <code>integrator_max_step</code> (default 1 ms), the rotor speed commands held over each communication
 step.</li>
 <li><b>Model Exchange</b>: the importer's integrator owns the 19 continuous states (below: the rigid
@@ -558,9 +610,10 @@ pub fn index_html() -> String {
     let model_exchange = format!(
         "<h2>Model Exchange</h2>\n<p>{count} continuous states, in this order, with their derivatives and the \
          nominal values that <code>fmi2GetNominalsOfContinuousStates</code> returns:</p>\n{states}\
-         <p>numberOfEventIndicators = {indicators}: the ground. While flying the indicator is z (a touchdown \
-         when it crosses zero downward); while resting it is the weight minus the vertical thrust (a lift-off \
-         when it crosses zero); constant 1 without ground. In control modes 1 and 2 the controller's samples \
+         <p>numberOfEventIndicators = {indicators}: the ground, also the variable \
+         <code>ground_event_indicator</code> (which FMI 3.0's <code>ModelStructure</code> names). While flying \
+         the indicator is z (a touchdown when it crosses zero downward); while resting it is the weight minus \
+         the vertical thrust (a lift-off when it crosses zero); constant 1 without ground. In control modes 1 and 2 the controller's samples \
          are time events (<code>nextEventTime</code>); in mode 0 the rotor speeds follow the inputs directly. \
          Event iterations renormalize the quaternion.</p>\n",
         count = md.model_structure.derivatives.len(),
@@ -570,13 +623,13 @@ pub fn index_html() -> String {
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{name} FMU</title>\n\
          <style>body{{font-family:sans-serif;max-width:70em;margin:2em auto}}td,th{{padding:2px 8px;\
          border-bottom:1px solid #ddd;text-align:left}}pre{{background:#f6f6f6;padding:1em}}</style></head>\n\
-         <body>\n<h1>{name} FMU {version}</h1>\n<p>{description}</p>\n{MODEL}\n<h2>Capabilities</h2>\n\
+         <body>\n<h1>{name} FMU {version}</h1>\n<p>{description}</p>\n{MODEL}\n\
          {capabilities}{ERRORS}\n{model_exchange}\n<h2>Log categories</h2>\n{categories}\n<h2>Variables</h2>\n\
          {variables}{DEPENDENCIES}{dependencies}<p>GUID {guid}</p>\n</body>\n</html>\n",
         name = escape(&md.model_name),
         version = escape(md.version.as_deref().unwrap_or("")),
         description = escape(md.description.as_deref().unwrap_or("")),
-        capabilities = capability_table(Simulator::INFO.capabilities).html(),
+        capabilities = capabilities_html(Simulator::INFO.capabilities, Simulator::INFO.model_identifier),
         categories = log_category_table(&md).html(),
         variables = variable_table(&md, "variables", None).html(),
         dependencies = dependency_table(&md).html(),
@@ -592,7 +645,7 @@ fn co_simulation_html<M: FmuModel>(about: &str) -> String {
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{name} FMU</title>\n\
          <style>body{{font-family:sans-serif;max-width:70em;margin:2em auto}}td,th{{padding:2px 8px;\
          border-bottom:1px solid #ddd;text-align:left}}</style></head>\n\
-         <body>\n<h1>{name} FMU {version}</h1>\n<p>{description}</p>\n{about}\n<h2>Capabilities</h2>\n\
+         <body>\n<h1>{name} FMU {version}</h1>\n<p>{description}</p>\n{about}\n\
          {capabilities}{ERRORS}\n<h2>Log categories</h2>\n{categories}\n<h2>Variables</h2>\n\
          {variables}{DEPENDENCIES}{dependencies}<h2>Shared with the Hexacopter FMU</h2>\n<p>The variables \
          that the Hexacopter FMU has under the same name, with their causality and value reference there:</p>\n\
@@ -601,7 +654,7 @@ fn co_simulation_html<M: FmuModel>(about: &str) -> String {
         name = escape(&md.model_name),
         version = escape(md.version.as_deref().unwrap_or("")),
         description = escape(md.description.as_deref().unwrap_or("")),
-        capabilities = capability_table(M::INFO.capabilities).html(),
+        capabilities = capabilities_html(M::INFO.capabilities, M::INFO.model_identifier),
         categories = log_category_table(&md).html(),
         variables = variable_table(&md, "variables", None).html(),
         dependencies = dependency_table(&md).html(),
@@ -704,7 +757,14 @@ mod tests {
         let mut lines = Vec::new();
         for line in text.lines() {
             if let Some(name) = line.strip_prefix("<!-- BEGIN GENERATED ") {
-                in_table = ["inputs -->", "outputs -->", "parameters -->", "locals -->"].contains(&name);
+                in_table = [
+                    "inputs -->",
+                    "outputs -->",
+                    "parameters -->",
+                    "locals -->",
+                    "independent -->",
+                ]
+                .contains(&name);
             } else if line.starts_with("<!-- END GENERATED ") {
                 in_table = false;
             } else if in_table {
@@ -716,7 +776,10 @@ mod tests {
             let rows: Vec<_> = lines.iter().filter(|line| line.starts_with(&prefix)).collect();
             assert_eq!(rows.len(), 1, "{} lists {} once", page.path, v.name);
             let cells: Vec<&str> = rows[0].split(" | ").map(str::trim).collect();
-            let causality = format!("{:?}", v.causality).to_lowercase();
+            let causality = match v.independent {
+                true => "independent".to_string(),
+                false => format!("{:?}", v.causality).to_lowercase(),
+            };
             let (kind, unit) = match v.access {
                 Access::Real { .. } => ("Real", v.unit),
                 Access::Integer { .. } => ("Integer", ""),
@@ -763,10 +826,10 @@ mod tests {
             }
             shared
         }
-        // Every variable of the controller is the plant's; the wind's are its
-        // outputs, inputs and seed.
+        // Every variable of the controller is the plant's; the wind's are time,
+        // its outputs, inputs and seed.
         assert_eq!(check::<Controller>(&plant), Controller::variables().len());
-        assert_eq!(check::<WindField>(&plant), 7);
+        assert_eq!(check::<WindField>(&plant), 8);
     }
 
     /// The dependency table lists every output once.
@@ -833,33 +896,31 @@ mod tests {
             .collect()
     }
 
-    #[test]
-    fn html_shows_every_capability_flag_of_the_xml_with_its_value() {
-        let xml = hexacopter_core::variables::model_description_xml::<Simulator>();
+    /// The capability table of `version` shows every flag of that version's
+    /// XML with its value, and nothing the XML does not declare.
+    fn html_shows_every_capability_flag_of(version: FmiVersion, xml: &str) {
         let html = index_html();
-        let rows = html_rows(&html, "capabilities");
+        let rows = html_rows(&html, capability_block(version));
         for (element, column) in [("ModelExchange", 1), ("CoSimulation", 2)] {
-            let flags = xml_attributes(&xml, element);
+            let flags = xml_attributes(xml, element);
             let flags: Vec<_> = flags
                 .iter()
                 .filter(|(name, _)| name != "modelIdentifier")
                 .collect();
             assert!(!flags.is_empty(), "{element} declares flags");
             for (name, value) in flags {
-                let row = rows
-                    .iter()
-                    .find(|row| &row[0] == name)
-                    .unwrap_or_else(|| panic!("documentation/index.html does not show {element} {name}"));
+                let row = rows.iter().find(|row| &row[0] == name).unwrap_or_else(|| {
+                    panic!("documentation/index.html does not show FMI {version} {element} {name}")
+                });
                 assert_eq!(
                     &row[column], value,
-                    "{element} {name} in documentation/index.html"
+                    "FMI {version} {element} {name} in documentation/index.html"
                 );
             }
         }
-        // And nothing the XML does not declare.
         for row in &rows {
             for (element, column) in [("ModelExchange", 1), ("CoSimulation", 2)] {
-                let declared = xml_attributes(&xml, element)
+                let declared = xml_attributes(xml, element)
                     .into_iter()
                     .find(|(n, _)| *n == row[0]);
                 match declared {
@@ -868,6 +929,19 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn html_shows_every_capability_flag_of_the_xml_with_its_value() {
+        use hexacopter_core::variables::{model_description_xml, model_description_xml_fmi3};
+        html_shows_every_capability_flag_of(FmiVersion::V2_0, &model_description_xml::<Simulator>());
+        html_shows_every_capability_flag_of(FmiVersion::V3_0, &model_description_xml_fmi3::<Simulator>());
+        let html = index_html();
+        assert!(
+            html.contains("Offered as FMI 2.0 as <code>Hexacopter.fmu (binaries/linux64)</code> and FMI 3.0")
+        );
+        // The helper FMUs are offered in both versions too.
+        assert!(controller_html().contains("<h3>FMI 3.0</h3>") && wind_html().contains("<h3>FMI 3.0</h3>"));
     }
 
     #[test]

@@ -106,6 +106,12 @@ impl Simulator {
     /// when it crosses 0). Constant 1 without ground.
     pub fn event_indicators(&mut self) -> [f64; EVENT_INDICATOR_COUNT] {
         self.apply_inputs();
+        self.current_event_indicators()
+    }
+
+    /// The event indicators under the inputs last applied (the variable table
+    /// reads them through a shared reference, as it reads the derivatives).
+    pub fn current_event_indicators(&self) -> [f64; EVENT_INDICATOR_COUNT] {
         let indicator = if !self.params.ground_contact {
             1.0
         } else if self.on_ground {

@@ -1,11 +1,19 @@
-//! The model description, generated from the variable table.
+//! The model description, generated from the variable table: one model that
+//! renders as FMI 2.0 and as FMI 3.0 ([`model_description_xml`],
+//! [`model_description_xml_fmi3`]).
 
 use model_description as md;
+use model_description::FmiVersion;
 
-use super::{guid, Access, Category, Causality, FmuModel, Variability, Variable, UNITS};
+use super::{
+    declared, guid, Access, Category, Causality, FmuModel, Interfaces, Variability, Variable, UNITS,
+};
 
-fn causality(c: Causality) -> md::Causality {
-    match c {
+fn causality<M>(v: &Variable<M>) -> md::Causality {
+    if v.independent {
+        return md::Causality::Independent;
+    }
+    match v.causality {
         Causality::Parameter => md::Causality::Parameter,
         Causality::Input => md::Causality::Input,
         Causality::Output => md::Causality::Output,
@@ -55,13 +63,17 @@ fn scalar_variable<M: FmuModel>(
         .into(),
     };
     let initial = match v.causality {
+        // The independent variable has none.
+        _ if v.independent => None,
         Causality::Parameter => Some(md::Initial::Exact),
         Causality::Output | Causality::Local => Some(md::Initial::Calculated),
         Causality::Input => None,
     };
+    let fmi3_value_reference = v.fmi3_value_reference();
     md::ScalarVariable {
+        fmi3_value_reference: (fmi3_value_reference != v.value_reference).then_some(fmi3_value_reference),
         description: Some(v.description.to_string()),
-        causality: Some(causality(v.causality)),
+        causality: Some(causality(v)),
         variability: Some(variability(v.variability)),
         initial,
         ..md::ScalarVariable::new(v.name.to_string(), v.value_reference, kind)
@@ -103,81 +115,19 @@ fn unit_definitions<M>(table: &[Variable<M>]) -> md::UnitDefinitions {
     md::UnitDefinitions { units }
 }
 
-/// The FMI interfaces a capability flag is declared for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Interfaces {
-    /// Both the `ModelExchange` and the `CoSimulation` element.
-    Both,
-    /// The `ModelExchange` element only.
-    ModelExchange,
-    /// The `CoSimulation` element only.
-    CoSimulation,
-}
-
-impl Interfaces {
-    /// Whether the flag belongs to the `ModelExchange` element.
-    pub fn model_exchange(self) -> bool {
-        matches!(self, Self::Both | Self::ModelExchange)
-    }
-
-    /// Whether the flag belongs to the `CoSimulation` element.
-    pub fn co_simulation(self) -> bool {
-        matches!(self, Self::Both | Self::CoSimulation)
-    }
-}
-
-/// One capability flag of the model description and what it means for this FMU.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Capability {
-    /// The attribute name, as the FMI 2.0 schema spells it.
-    pub flag: &'static str,
-    /// The elements that declare it.
-    pub interfaces: Interfaces,
-    /// The declared value.
-    pub value: md::FlagValue,
-    /// What the value means for a user of this FMU, in one sentence.
-    pub meaning: &'static str,
-}
-
-/// A Boolean capability flag.
-pub const fn flag(
-    flag: &'static str,
-    interfaces: Interfaces,
-    value: bool,
-    meaning: &'static str,
-) -> Capability {
-    Capability {
-        flag,
-        interfaces,
-        value: md::FlagValue::Bool(value),
-        meaning,
-    }
-}
-
-fn model_exchange<M: FmuModel>() -> md::ModelExchange {
-    let mut element = md::ModelExchange::new(M::INFO.model_identifier);
-    for c in M::INFO
-        .capabilities
-        .iter()
-        .filter(|c| c.interfaces.model_exchange())
-    {
-        element
-            .set_flag(c.flag, c.value)
-            .expect("the capabilities name Model Exchange flags of FMI 2.0");
-    }
-    element
-}
-
-fn co_simulation<M: FmuModel>() -> md::CoSimulation {
-    let mut element = md::CoSimulation::new(M::INFO.model_identifier);
-    for c in M::INFO
-        .capabilities
-        .iter()
-        .filter(|c| c.interfaces.co_simulation())
-    {
-        element
-            .set_flag(c.flag, c.value)
-            .expect("the capabilities name Co-Simulation flags of FMI 2.0");
+/// The interface element of `version` that `empty` is, for the interfaces that
+/// `applies` selects, with the flags `M`'s capability list declares for it there.
+fn interface<M: FmuModel, E>(
+    version: FmiVersion,
+    applies: fn(Interfaces) -> bool,
+    mut element: E,
+    set_flag: fn(&mut E, &str, md::FlagValue) -> Result<(), md::FlagError>,
+) -> E {
+    for flag in declared(M::INFO.capabilities, version) {
+        if applies(flag.interfaces) {
+            set_flag(&mut element, flag.name, flag.value)
+                .unwrap_or_else(|e| panic!("the capability list names a flag FMI {version} lacks: {e}"));
+        }
     }
     element
 }
@@ -221,7 +171,10 @@ pub fn model_description<M: FmuModel>() -> md::FmiModelDescription {
     let initial_unknowns = indices_where(&|v| {
         v.causality == Causality::Output || v.derivative_of.is_some() || states.contains(&v.name.as_ref())
     });
+    let event_indicators = indices_where(&|v| v.event_indicator);
+    let (id, v2, v3) = (info.model_identifier, FmiVersion::V2_0, FmiVersion::V3_0);
     let offers_model_exchange = info.interfaces.model_exchange();
+    let offers_co_simulation = info.interfaces.co_simulation();
     md::FmiModelDescription {
         description: Some(info.description.into()),
         author: Some("The hexacopter FMU developers".into()),
@@ -230,8 +183,40 @@ pub fn model_description<M: FmuModel>() -> md::FmiModelDescription {
         generation_tool: Some(format!("hexacopter xtask {}", env!("CARGO_PKG_VERSION"))),
         variable_naming_convention: Some(md::VariableNamingConvention::Structured),
         number_of_event_indicators: offers_model_exchange.then_some(M::EVENT_INDICATOR_COUNT as u32),
-        model_exchange: offers_model_exchange.then(model_exchange::<M>),
-        co_simulation: info.interfaces.co_simulation().then(co_simulation::<M>),
+        model_exchange: offers_model_exchange.then(|| {
+            interface::<M, _>(
+                v2,
+                Interfaces::model_exchange,
+                md::ModelExchange::new(id),
+                md::ModelExchange::set_flag,
+            )
+        }),
+        co_simulation: offers_co_simulation.then(|| {
+            interface::<M, _>(
+                v2,
+                Interfaces::co_simulation,
+                md::CoSimulation::new(id),
+                md::CoSimulation::set_flag,
+            )
+        }),
+        fmi3_model_exchange: offers_model_exchange.then(|| {
+            let empty = md::fmi3::ModelExchange::new(id);
+            interface::<M, _>(
+                v3,
+                Interfaces::model_exchange,
+                empty,
+                md::fmi3::ModelExchange::set_flag,
+            )
+        }),
+        fmi3_co_simulation: offers_co_simulation.then(|| {
+            let empty = md::fmi3::CoSimulation::new(id);
+            interface::<M, _>(
+                v3,
+                Interfaces::co_simulation,
+                empty,
+                md::fmi3::CoSimulation::set_flag,
+            )
+        }),
         unit_definitions: Some(unit_definitions(&table)),
         log_categories: Some(md::LogCategories {
             categories: Category::ALL
@@ -250,13 +235,21 @@ pub fn model_description<M: FmuModel>() -> md::FmiModelDescription {
             outputs,
             derivatives,
             initial_unknowns,
-            event_indicators: Vec::new(),
+            event_indicators,
         },
         ..md::FmiModelDescription::new(info.model_name, guid::<M>())
     }
 }
 
-/// The model description of model `M` as XML text.
+/// The model description of model `M` as FMI 2.0 XML text.
 pub fn model_description_xml<M: FmuModel>() -> String {
     md::to_xml(&model_description::<M>()).expect("the model description always serializes")
+}
+
+/// The model description of model `M` as FMI 3.0 XML text: the same model, so
+/// the same variables (names, units, start values; value references as
+/// [`Variable::fmi3_value_reference`] gives them), GUID (`instantiationToken`) and
+/// structure, with the FMI 3.0 capability flags of its capability list.
+pub fn model_description_xml_fmi3<M: FmuModel>() -> String {
+    md::to_xml_fmi3(&model_description::<M>()).expect("every table renders as FMI 3.0")
 }

@@ -6,7 +6,8 @@ use super::{Access, FmuModel, Variable};
 
 /// A 128-bit FNV-1a hash of everything in the table that defines the interface
 /// (names, value references, types, causalities, variabilities, units, start
-/// values), formatted as a UUID: it changes when the interface changes, and only then.
+/// values), formatted as a UUID: it changes when the interface changes, and only
+/// then. FMI 2.0's `guid` and FMI 3.0's `instantiationToken` are this one string.
 pub fn guid<M: FmuModel>() -> String {
     guid_of(&M::variables())
 }
@@ -20,11 +21,13 @@ pub fn guid_of<M: FmuModel>(variables: &[Variable<M>]) -> String {
         // Writing to the hash cannot fail.
         let _ = write!(
             hash,
-            "{}|{}|{:?}|{:?}|{:?}|{}|{:?}|{:?}|{:?}|",
+            "{}|{}|{:?}|{:?}{}|{:?}|{}|{:?}|{:?}|{:?}|",
             v.name,
             v.value_reference,
             v.base_type(),
             v.causality,
+            // The independent variable is a local to the boundary, not in the XML.
+            if v.independent { " independent" } else { "" },
             v.variability,
             v.unit,
             v.display_unit,

@@ -2,15 +2,21 @@
 //! dispatches `fmi2Get*`/`fmi2Set*` through and that `modelDescription.xml` is
 //! generated from, so the two can never disagree.
 
+mod capabilities;
 mod description;
 mod guid;
 mod log_categories;
 mod units;
+mod value_reference;
 
-pub use description::{flag, model_description, model_description_xml, Capability, Interfaces};
+pub use capabilities::{
+    declared, flag, max_output_derivative_order, Capability, Declared, Interfaces, Versions,
+};
+pub use description::{model_description, model_description_xml, model_description_xml_fmi3};
 pub use guid::{guid, guid_of};
 pub use log_categories::Category;
 pub use units::{UnitDef, UNITS};
+pub use value_reference::{fmi2_value_reference, FMI3_BLOCK};
 
 use std::borrow::Cow;
 
@@ -23,7 +29,8 @@ pub enum Causality {
     Input,
     /// Computed by the model.
     Output,
-    /// Computed by the model, not meant for connections (state derivatives).
+    /// Computed by the model, not meant for connections (state derivatives),
+    /// and the independent variable, time (see [`Variable::independent`]).
     Local,
 }
 
@@ -120,6 +127,12 @@ pub struct Variable<M> {
     /// (direct feedthrough). Its dependencies in the model description are
     /// these and the continuous states.
     pub feedthrough: Vec<&'static str>,
+    /// The independent variable, time: a local to the FMI boundary, which never
+    /// lets it be set, and `causality="independent"` in the model description.
+    pub independent: bool,
+    /// One of the event indicators ([`FmuModel::event_indicators`]), which FMI 3.0
+    /// lists in `ModelStructure` (in table order, the order of `event_indicators`).
+    pub event_indicator: bool,
     /// How to read and write it.
     pub access: Access<M>,
 }
@@ -278,6 +291,8 @@ impl<M> Variable<M> {
             set_slope: None,
             slot: None,
             feedthrough: Vec::new(),
+            independent: false,
+            event_indicator: false,
             access,
         }
     }
@@ -470,6 +485,14 @@ impl<M> Variable<M> {
         }
     }
 
+    /// One of the event indicators (a continuous local).
+    pub fn event_indicator(self) -> Self {
+        Self {
+            event_indicator: true,
+            ..self
+        }
+    }
+
     /// Changes only at sample instants (a sampled output such as the IMU's).
     pub fn discrete(self) -> Self {
         Self {
@@ -483,6 +506,30 @@ impl<M> Variable<M> {
         Self {
             variability: Variability::Tunable,
             ..self
+        }
+    }
+}
+
+impl<M: FmuModel> Variable<M> {
+    /// The independent variable `time` (s), read from the model's clock
+    /// ([`FmuModel::time`]). FMI 3.0 requires one; the importer advances it
+    /// (fmi2SetTime, fmi2DoStep), so it is never set through the table.
+    pub fn time(value_reference: u32) -> Self {
+        let access = Access::Real {
+            get: M::time,
+            set: None,
+        };
+        Self {
+            unit: "s",
+            independent: true,
+            ..Self::new(
+                "time",
+                value_reference,
+                Causality::Local,
+                Variability::Continuous,
+                "Simulation time",
+                access,
+            )
         }
     }
 }

@@ -234,6 +234,7 @@ impl FmuModel for Controller {
 
     fn variables() -> Vec<V> {
         [
+            vec![V::time(0)],
             outputs(),
             inputs(),
             allocation_parameters(),

@@ -5,8 +5,9 @@ mod table;
 
 use crate::fmi2::fmu_state::SerializableModel;
 use crate::simulator::Simulator;
-use crate::variables::{flag, Capability, DefaultExperiment, FmuInfo, Interfaces};
-use model_description as md;
+use crate::variables::{
+    flag, max_output_derivative_order, Capability, DefaultExperiment, FmuInfo, Interfaces,
+};
 
 pub use table::MODEL_IDENTIFIER;
 
@@ -25,10 +26,11 @@ pub const INFO: FmuInfo = FmuInfo {
     },
 };
 
-/// Every capability flag of `modelDescription.xml`. The `ModelExchange` and
-/// `CoSimulation` elements are built from this list and the FMU's
-/// `documentation/index.html` and `docs/interface.md` print it, so what the
-/// FMU declares and what its documents say are the same facts.
+/// Every capability flag of `modelDescription.xml`, FMI 2.0 and FMI 3.0. The
+/// `ModelExchange` and `CoSimulation` elements of both versions are built from
+/// this list and the FMU's `documentation/index.html` and `docs/interface.md`
+/// print it, so what the FMU declares and what its documents say are the same
+/// facts. A meaning names the FMI 2.0 function where both versions have one.
 pub const CAPABILITIES: &[Capability] = &[
     flag(
         "needsExecutionTool",
@@ -47,26 +49,27 @@ pub const CAPABILITIES: &[Capability] = &[
         Interfaces::Both,
         true,
         "The FMU allocates its own memory; the importer's allocateMemory and freeMemory callbacks are never called.",
-    ),
+    )
+    .fmi2_only(),
     flag(
         "canGetAndSetFMUstate",
         Interfaces::Both,
         true,
-        "fmi2GetFMUstate and fmi2SetFMUstate save and restore the whole instance; continuing from a restored \
-         state repeats the original run bit for bit.",
+        "fmi2GetFMUstate and fmi2SetFMUstate (fmi3GetFMUState, fmi3SetFMUState) save and restore the whole \
+         instance; continuing from a restored state repeats the original run bit for bit.",
     ),
     flag(
         "canSerializeFMUstate",
         Interfaces::Both,
         true,
         "A saved state serializes to a self-checking byte string (format version, GUID, checksum) that \
-         fmi2DeSerializeFMUstate verifies before using it.",
+         fmi2DeSerializeFMUstate (fmi3DeserializeFMUState) verifies before using it.",
     ),
     flag(
         "providesDirectionalDerivative",
         Interfaces::Both,
         true,
-        "fmi2GetDirectionalDerivative gives exact tangents (forward-mode dual numbers) of the state derivatives \
+        "fmi2GetDirectionalDerivative (fmi3GetDirectionalDerivative) gives exact tangents (forward-mode dual numbers) of the state derivatives \
          and of the attitude, thrust, torque, rotor speed and airspeed outputs, seeded on the 19 states and the \
          21 inputs motor_speed_cmd, wind, force_ext, torque_ext and rotor_health.",
     ),
@@ -74,8 +77,8 @@ pub const CAPABILITIES: &[Capability] = &[
         "completedIntegratorStepNotNeeded",
         Interfaces::ModelExchange,
         true,
-        "fmi2CompletedIntegratorStep does nothing and never requests an event; the quaternion is renormalized \
-         at event iterations instead.",
+        "fmi2CompletedIntegratorStep (fmi3CompletedIntegratorStep) does nothing and never requests an event; \
+         the quaternion is renormalized at event iterations instead.",
     ),
     flag(
         "canHandleVariableCommunicationStepSize",
@@ -89,21 +92,74 @@ pub const CAPABILITIES: &[Capability] = &[
         Interfaces::CoSimulation,
         true,
         "fmi2SetRealInputDerivatives makes motor_speed_cmd and the set-point inputs ramp linearly over the \
-         next communication step; the wind, external loads and rotor health hold their values.",
+         next communication step; the wind, external loads and rotor health hold their values. FMI 3.0 has \
+         no input derivatives.",
+    )
+    .fmi2_only(),
+    max_output_derivative_order(
+        1,
+        "fmi2GetRealOutputDerivatives (fmi3GetOutputDerivatives) gives the first time derivative of the outputs \
+         that are continuous states (x ... r); higher orders are refused.",
     ),
-    Capability {
-        flag: "maxOutputDerivativeOrder",
-        interfaces: Interfaces::CoSimulation,
-        value: md::FlagValue::Count(1),
-        meaning: "fmi2GetRealOutputDerivatives gives the first time derivative of the outputs that are continuous \
-                  states (x ... r); higher orders are refused.",
-    },
     flag(
         "canRunAsynchronuously",
         Interfaces::CoSimulation,
         false,
         "fmi2DoStep computes the whole step before it returns.",
-    ),
+    )
+    .fmi2_only(),
+    flag(
+        "providesAdjointDerivatives",
+        Interfaces::Both,
+        true,
+        "fmi3GetAdjointDerivative gives the transposed products of the same exact derivatives, for the same \
+         unknowns and knowns.",
+    )
+    .fmi3_only(),
+    flag(
+        "providesPerElementDependencies",
+        Interfaces::Both,
+        false,
+        "Scalar variables only, no arrays: ModelStructure gives every dependency.",
+    )
+    .fmi3_only(),
+    flag(
+        "providesEvaluateDiscreteStates",
+        Interfaces::Both,
+        false,
+        "The discrete states (the controller's and the IMU's samples) change only at events and inside \
+         fmi3DoStep.",
+    )
+    .fmi3_only(),
+    flag(
+        "providesIntermediateUpdate",
+        Interfaces::CoSimulation,
+        false,
+        "fmi3DoStep calls no intermediate update callback.",
+    )
+    .fmi3_only(),
+    flag(
+        "mightReturnEarlyFromDoStep",
+        Interfaces::CoSimulation,
+        false,
+        "fmi3DoStep always completes the step.",
+    )
+    .fmi3_only(),
+    flag(
+        "canReturnEarlyAfterIntermediateUpdate",
+        Interfaces::CoSimulation,
+        false,
+        "No intermediate update to return early from.",
+    )
+    .fmi3_only(),
+    flag(
+        "hasEventMode",
+        Interfaces::CoSimulation,
+        false,
+        "Co-Simulation has no event mode: the controller's and the IMU's samples fall inside fmi3DoStep on \
+         their own clocks, and no clocks are declared.",
+    )
+    .fmi3_only(),
 ];
 
 impl SerializableModel for Simulator {
@@ -128,60 +184,5 @@ impl SerializableModel for Simulator {
             return Err(format!("rotor speed {w} is not finite and >= 0"));
         }
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::variables::{model_description, Interfaces};
-    use model_description as md;
-
-    /// A flag listed twice for one element would be set twice, the second
-    /// value silently winning over the first.
-    #[test]
-    fn each_flag_is_listed_once_per_element() {
-        for (element, applies) in [
-            (
-                "ModelExchange",
-                Interfaces::model_exchange as fn(Interfaces) -> bool,
-            ),
-            ("CoSimulation", Interfaces::co_simulation),
-        ] {
-            let mut names: Vec<_> = CAPABILITIES
-                .iter()
-                .filter(|c| applies(c.interfaces))
-                .map(|c| c.flag)
-                .collect();
-            let count = names.len();
-            names.sort_unstable();
-            names.dedup();
-            assert_eq!(names.len(), count, "a {element} flag is listed twice");
-        }
-    }
-
-    #[test]
-    fn the_elements_declare_exactly_the_listed_flags() {
-        let sorted = |mut flags: Vec<(&'static str, md::FlagValue)>| {
-            flags.sort_by_key(|(name, _)| *name);
-            flags
-        };
-        let listed = |applies: fn(Interfaces) -> bool| {
-            sorted(
-                CAPABILITIES
-                    .iter()
-                    .filter(|c| applies(c.interfaces))
-                    .map(|c| (c.flag, c.value))
-                    .collect(),
-            )
-        };
-        let md = model_description::<Simulator>();
-        let me = md.model_exchange.expect("Model Exchange is offered");
-        let cs = md.co_simulation.expect("Co-Simulation is offered");
-        assert_eq!(sorted(me.flags()), listed(Interfaces::model_exchange));
-        assert_eq!(sorted(cs.flags()), listed(Interfaces::co_simulation));
-        // Every flag FMI 2.0 defines is declared explicitly, none left to the schema's default.
-        assert_eq!(me.flags().len(), md::ModelExchange::flag_names().len());
-        assert_eq!(cs.flags().len(), md::CoSimulation::flag_names().len());
     }
 }

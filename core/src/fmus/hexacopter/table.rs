@@ -315,6 +315,21 @@ fn motor_states() -> Vec<V> {
     v
 }
 
+/// The Model Exchange event indicator as a variable, which FMI 3.0's
+/// `ModelStructure` refers to (FMI 2.0 only counts it).
+fn event_indicators() -> Vec<V> {
+    vec![V::local(
+        "ground_event_indicator",
+        50,
+        "1",
+        "Event indicator of the ground contact (Model Exchange): z in m while flying (touchdown when it \
+         crosses 0 downward), the weight minus the vertical thrust in N while the ground holds the vehicle \
+         (lift-off when it crosses 0), 1 without ground_contact; of mixed units, hence unit 1",
+        |s| s.current_event_indicators()[0],
+    )
+    .event_indicator()]
+}
+
 /// The derivatives of the states that are not themselves states (Model
 /// Exchange): accelerations, quaternion rates, angular accelerations.
 fn state_derivatives() -> Vec<V> {
@@ -856,9 +871,11 @@ impl FmuModel for Simulator {
 
     fn variables() -> Vec<V> {
         [
+            vec![V::time(0)],
             outputs(),
             state_derivatives(),
             motor_states(),
+            event_indicators(),
             inputs(),
             allocation_parameters(),
             airframe_parameters(),

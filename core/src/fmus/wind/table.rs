@@ -44,6 +44,7 @@ fn variables() -> Vec<V> {
         )
     };
     vec![
+        V::time(0),
         component("wind_x", 112, 0),
         component("wind_y", 113, 1),
         component("wind_z", 114, 2),
