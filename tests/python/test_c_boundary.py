@@ -70,12 +70,15 @@ def test_c_importer_is_clean_under_valgrind(harness, unzipped, model_description
     assert_valgrind_clean(out.stderr)
 
 
+ARCHIVES = ["fmu/Hexacopter.fmu", "fmu/fmi3/Hexacopter.fmu"]  # the FMI 2.0 one and its FMI 3.0 twin
+
+
 def test_archive_is_reproducible(fmu_path, tmp_path):
     """`cargo xtask fmu` run twice from nothing, in two fresh target
     directories (XTASK_FMU_TARGET_DIR, see xtask/src/fmu.rs), writes the same
-    archive byte for byte: the compiled library as well as the zip around it
-    (fixed timestamps and permissions). Two clean release builds: about two
-    minutes each on a 2-core machine."""
+    archives byte for byte, FMI 2.0 and FMI 3.0: the compiled library as well
+    as the zip around it (fixed timestamps and permissions). Two clean release
+    builds: about two minutes each on a 2-core machine."""
     cargo = require(os.environ.get("CARGO", "cargo"))
     archives = []
     try:
@@ -86,12 +89,14 @@ def test_archive_is_reproducible(fmu_path, tmp_path):
             assert result.returncode == 0, result.stderr[-3000:]
             # Really from nothing: this build compiled the library's dependencies too.
             assert "Compiling nalgebra" in result.stderr, result.stderr[-3000:]
-            archives.append((target / "fmu/Hexacopter.fmu").read_bytes())
+            archives.append([(target / archive).read_bytes() for archive in ARCHIVES])
     finally:
         for name in ("first", "second"):
             shutil.rmtree(tmp_path / name, ignore_errors=True)
     first, second = archives
-    assert first == second, "two clean builds gave different archives"
-    # And the FMU under test is that archive, if it was built from this tree.
+    for archive, a, b in zip(ARCHIVES, first, second):
+        assert a == b, f"two clean builds gave different {archive}"
+    # And the FMUs under test are those archives, if they were built from this tree.
     if pathlib.Path(fmu_path).resolve() == (ROOT / "target/fmu/Hexacopter.fmu").resolve():
-        assert pathlib.Path(fmu_path).read_bytes() == first, "target/fmu/Hexacopter.fmu is not what a clean build gives"
+        for archive, built in zip(ARCHIVES, first):
+            assert (ROOT / "target" / archive).read_bytes() == built, f"target/{archive} is not what a clean build gives"

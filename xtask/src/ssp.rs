@@ -1,8 +1,10 @@
 //! The coupled systems as SSP 1.0 files (`SystemStructure.ssd` plus
 //! `resources/*.fmu`), generated from the three FMUs' variable tables, never
 //! written by hand: `systems/closed_loop.ssp` (the paper's section 4.2 task,
-//! no wind) and `systems/closed_loop_windy.ssp` (the Typhoon-like preset in
-//! a 5 m/s wind with moderate turbulence).
+//! no wind), `systems/closed_loop_windy.ssp` (the Typhoon-like preset in
+//! a 5 m/s wind with moderate turbulence), and `systems/closed_loop_fmi3.ssp`
+//! (the first with the FMI 3.0 archives: the same names, so the same file
+//! otherwise).
 //!
 //! Each system holds the plant (the hexacopter in control mode 0), the
 //! controller and the wind field. The plant's state feeds the controller, the
@@ -252,7 +254,12 @@ fn write_ssp(
     Ok(path)
 }
 
-/// Generates both systems from the FMUs in `fmu_dir`; returns their paths.
+/// What the calm system is.
+const CALM: &str =
+    "The hexacopter (control mode 0), its controller FMU and a calm wind: the paper's section 4.2 task";
+
+/// Generates the systems from the FMUs in `fmu_dir` (and its FMI 3.0
+/// archives in `fmi3/`); returns their paths.
 pub fn generate(fmu_dir: &Path) -> Result<Vec<PathBuf>, String> {
     let calm = components("paper", &[("mean_wind_speed", toml::Value::Float(0.0))])?;
     let windy = components(
@@ -268,12 +275,7 @@ pub fn generate(fmu_dir: &Path) -> Result<Vec<PathBuf>, String> {
     Ok(vec![
         write_ssp(
             "closed_loop",
-            &ssd(
-                "closed_loop",
-                "The hexacopter (control mode 0), its controller FMU and a calm wind: the paper's section 4.2 task",
-                "section_4_2",
-                &calm,
-            ),
+            &ssd("closed_loop", CALM, "section_4_2", &calm),
             fmu_dir,
             &calm,
         )?,
@@ -288,6 +290,12 @@ pub fn generate(fmu_dir: &Path) -> Result<Vec<PathBuf>, String> {
             ),
             fmu_dir,
             &windy,
+        )?,
+        write_ssp(
+            "closed_loop_fmi3",
+            &ssd("closed_loop_fmi3", &format!("{CALM}, as FMI 3.0 FMUs"), "section_4_2", &calm),
+            &crate::fmu::fmi3_dir(fmu_dir),
+            &calm,
         )?,
     ])
 }
