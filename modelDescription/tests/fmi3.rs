@@ -4,7 +4,10 @@
 
 mod common;
 
-use common::{assert_fmpy_rejects_a_bad_date, find, lines, parameter, real, validate_with_fmpy};
+use common::{
+    altitude, assert_fmpy_rejects_a_bad_date, find, lines, omega_max, parameter, real, throttle,
+    validate_with_fmpy,
+};
 use model_description::*;
 
 const GUID: &str = "{8c4e810f-3df3-4a00-8276-176fa3c9f9e0}";
@@ -46,23 +49,8 @@ fn both_versions() -> FmiModelDescription {
             },
         )
         .with_initial(Initial::Calculated),
-        ScalarVariable::new(
-            "throttle",
-            3,
-            RealVariable {
-                min: Some(0.0),
-                max: Some(1.0),
-                start: Some(0.25),
-                ..real("1")
-            },
-        )
-        .with_description("Throttle <0..1> & \"collective\"")
-        .with_causality(Causality::Input)
-        .with_variability(Variability::Continuous),
-        ScalarVariable::new("altitude", 4, real("m"))
-            .with_causality(Causality::Output)
-            .with_variability(Variability::Continuous)
-            .with_initial(Initial::Calculated),
+        throttle(3).with_description("Throttle <0..1> & \"collective\""),
+        altitude(4),
         parameter(
             "yaw0",
             5,
@@ -105,17 +93,7 @@ fn both_versions() -> FmiModelDescription {
             )
         },
         local("indicator", 7, real("m")).with_initial(Initial::Calculated),
-        ScalarVariable::new(
-            "omega_max",
-            8,
-            RealVariable {
-                display_unit: Some("rpm".into()),
-                ..real("rad/s")
-            },
-        )
-        .with_causality(Causality::CalculatedParameter)
-        .with_variability(Variability::Fixed)
-        .with_initial(Initial::Calculated),
+        omega_max(8),
     ];
     let model_variables = ModelVariables { variables };
     let index = |name| model_variables.index_of(name).unwrap();

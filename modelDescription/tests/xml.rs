@@ -3,7 +3,9 @@
 
 mod common;
 
-use common::{assert_fmpy_rejects_a_bad_date, find, parameter, real, validate_with_fmpy};
+use common::{
+    altitude, assert_fmpy_rejects_a_bad_date, find, omega_max, parameter, real, throttle, validate_with_fmpy,
+};
 use model_description::*;
 
 const AWKWARD: [f64; 4] = [1.355525e-4, 0.1 + 0.2, 1e-300, 6.02e23];
@@ -34,23 +36,8 @@ fn co_simulation() -> FmiModelDescription {
             },
         )
         .with_description("Initial yaw angle"),
-        ScalarVariable::new(
-            "throttle",
-            2,
-            RealVariable {
-                min: Some(0.0),
-                max: Some(1.0),
-                start: Some(0.25),
-                ..real("1")
-            },
-        )
-        .with_description("Throttle <0..1> & \"collective\" 'command'")
-        .with_causality(Causality::Input)
-        .with_variability(Variability::Continuous),
-        ScalarVariable::new("altitude", 3, real("m"))
-            .with_causality(Causality::Output)
-            .with_variability(Variability::Continuous)
-            .with_initial(Initial::Calculated),
+        throttle(2).with_description("Throttle <0..1> & \"collective\" 'command'"),
+        altitude(3),
         parameter(
             "mode",
             4,
@@ -85,17 +72,7 @@ fn co_simulation() -> FmiModelDescription {
                 ..Default::default()
             },
         ),
-        ScalarVariable::new(
-            "omega_max",
-            8,
-            RealVariable {
-                display_unit: Some("rpm".into()),
-                ..real("rad/s")
-            },
-        )
-        .with_causality(Causality::CalculatedParameter)
-        .with_variability(Variability::Fixed)
-        .with_initial(Initial::Calculated),
+        omega_max(8),
     ];
     for (i, value) in AWKWARD.into_iter().enumerate() {
         let kind = RealVariable {

@@ -22,6 +22,33 @@ impl Notice {
     }
 }
 
+/// FMI 3.0: `fmi3DoStep` calls no intermediate update (every FMU here).
+pub const NO_INTERMEDIATE_UPDATE: Capability = flag(
+    "providesIntermediateUpdate",
+    Interfaces::CoSimulation,
+    false,
+    "fmi3DoStep calls no intermediate update callback.",
+)
+.fmi3_only();
+
+/// FMI 3.0: `fmi3DoStep` never returns early (every FMU here).
+pub const NO_EARLY_RETURN: Capability = flag(
+    "mightReturnEarlyFromDoStep",
+    Interfaces::CoSimulation,
+    false,
+    "fmi3DoStep always completes the step.",
+)
+.fmi3_only();
+
+/// FMI 3.0: nor after an intermediate update, which there is none of.
+pub const NO_EARLY_RETURN_AFTER_UPDATE: Capability = flag(
+    "canReturnEarlyAfterIntermediateUpdate",
+    Interfaces::CoSimulation,
+    false,
+    "No intermediate update to return early from.",
+)
+.fmi3_only();
+
 /// The capability flags of a Co-Simulation FMU that samples on clocks of its
 /// own and has no derivatives: the controller's and the wind field's, in FMI
 /// 2.0 and FMI 3.0.
@@ -98,27 +125,9 @@ pub const SAMPLED_CO_SIMULATION: &[Capability] = &[
         "Scalar variables only, no arrays.",
     )
     .fmi3_only(),
-    flag(
-        "providesIntermediateUpdate",
-        Interfaces::CoSimulation,
-        false,
-        "fmi3DoStep calls no intermediate update callback.",
-    )
-    .fmi3_only(),
-    flag(
-        "mightReturnEarlyFromDoStep",
-        Interfaces::CoSimulation,
-        false,
-        "fmi3DoStep always completes the step.",
-    )
-    .fmi3_only(),
-    flag(
-        "canReturnEarlyAfterIntermediateUpdate",
-        Interfaces::CoSimulation,
-        false,
-        "No intermediate update to return early from.",
-    )
-    .fmi3_only(),
+    NO_INTERMEDIATE_UPDATE,
+    NO_EARLY_RETURN,
+    NO_EARLY_RETURN_AFTER_UPDATE,
     flag(
         "hasEventMode",
         Interfaces::CoSimulation,

@@ -24,6 +24,39 @@ pub fn parameter(name: &str, vr: u32, kind: impl Into<VariableType>) -> ScalarVa
         .with_initial(Initial::Exact)
 }
 
+/// A continuous input in [0, 1], start 0.25.
+pub fn throttle(vr: u32) -> ScalarVariable {
+    let kind = RealVariable {
+        min: Some(0.0),
+        max: Some(1.0),
+        start: Some(0.25),
+        ..real("1")
+    };
+    ScalarVariable::new("throttle", vr, kind)
+        .with_causality(Causality::Input)
+        .with_variability(Variability::Continuous)
+}
+
+/// A continuous output in m.
+pub fn altitude(vr: u32) -> ScalarVariable {
+    ScalarVariable::new("altitude", vr, real("m"))
+        .with_causality(Causality::Output)
+        .with_variability(Variability::Continuous)
+        .with_initial(Initial::Calculated)
+}
+
+/// A calculated parameter in rad/s, shown in rpm.
+pub fn omega_max(vr: u32) -> ScalarVariable {
+    let kind = RealVariable {
+        display_unit: Some("rpm".into()),
+        ..real("rad/s")
+    };
+    ScalarVariable::new("omega_max", vr, kind)
+        .with_causality(Causality::CalculatedParameter)
+        .with_variability(Variability::Fixed)
+        .with_initial(Initial::Calculated)
+}
+
 /// Position of `needle` in `xml`, panicking with a readable message if absent.
 pub fn find(xml: &str, needle: &str) -> usize {
     xml.find(needle)

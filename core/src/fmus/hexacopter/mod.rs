@@ -4,6 +4,7 @@
 mod table;
 
 use crate::fmi2::fmu_state::SerializableModel;
+use crate::fmus::{NO_EARLY_RETURN, NO_EARLY_RETURN_AFTER_UPDATE, NO_INTERMEDIATE_UPDATE};
 use crate::simulator::Simulator;
 use crate::variables::{
     flag, max_output_derivative_order, Capability, DefaultExperiment, FmuInfo, Interfaces,
@@ -131,27 +132,9 @@ pub const CAPABILITIES: &[Capability] = &[
          fmi3DoStep.",
     )
     .fmi3_only(),
-    flag(
-        "providesIntermediateUpdate",
-        Interfaces::CoSimulation,
-        false,
-        "fmi3DoStep calls no intermediate update callback.",
-    )
-    .fmi3_only(),
-    flag(
-        "mightReturnEarlyFromDoStep",
-        Interfaces::CoSimulation,
-        false,
-        "fmi3DoStep always completes the step.",
-    )
-    .fmi3_only(),
-    flag(
-        "canReturnEarlyAfterIntermediateUpdate",
-        Interfaces::CoSimulation,
-        false,
-        "No intermediate update to return early from.",
-    )
-    .fmi3_only(),
+    NO_INTERMEDIATE_UPDATE,
+    NO_EARLY_RETURN,
+    NO_EARLY_RETURN_AFTER_UPDATE,
     flag(
         "hasEventMode",
         Interfaces::CoSimulation,
