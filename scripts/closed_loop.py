@@ -18,7 +18,9 @@ serves all four):
 - fmucontainer (fmu-manipulation-toolbox): builds one container FMU from the
   SSP for fmpy's `simulate_fmu`; its SSP reader ignores the parameter
   bindings, so they are given to the container as start values; its embedded
-  FMUs are named after their files.
+  FMUs are named after their files. An FMI 3.0 system
+  (systems/closed_loop_fmi3.ssp) gets an FMI 3.0 container (`fmi_version=3`,
+  the CLI's `-fmi 3`).
 All four step every FMU with the same fixed step and exchange values between
 steps (Jacobi): the controller's command reaches the plant one step after the
 state it was computed from.
@@ -106,8 +108,10 @@ def run_ecos(ssp, components, set_name, step, stop):
     return {"time": (np.arange(steps) + 1) * step, **{n: rows[:, i] for i, n in enumerate(RECORDED)}}
 
 
-def build_container(ssp, components, step, directory):
-    """The container FMU of the system, with the parameter bindings as start values."""
+def build_container(ssp, components, step, directory, fmi_version=2):
+    """The container FMU of the system, with the parameter bindings as start
+    values; `fmi_version` is that of the container's interface (fmucontainer's
+    `-fmi`), 3 for a system of FMI 3.0 FMUs."""
     from fmu_manipulation_toolbox.assembly import Assembly
     directory = pathlib.Path(directory)
     local = directory / pathlib.Path(ssp).name
@@ -118,14 +122,14 @@ def build_container(ssp, components, step, directory):
         fmu = embedded[pathlib.Path(source).name]
         for name, value in values.items():
             assembly.root.add_start_value(fmu, name, str(int(value) if isinstance(value, bool) else value))
-    assembly.make_fmu()
+    assembly.make_fmu(fmi_version=fmi_version)
     return directory / local.with_suffix(".fmu").name
 
 
-def run_fmucontainer(ssp, components, set_name, step, stop):
+def run_fmucontainer(ssp, components, set_name, step, stop, fmi_version=2):
     from fmpy import simulate_fmu
     directory = tempfile.mkdtemp(prefix="closed-loop-container-")
-    container = build_container(ssp, components, step, directory)
+    container = build_container(ssp, components, step, directory, fmi_version)
     prefix = pathlib.Path(components["plant"][0]).stem.lower()
     r = simulate_fmu(str(container), stop_time=stop, step_size=step, output_interval=step,
                      output=[f"{prefix}.{n}" for n in RECORDED])
@@ -133,11 +137,12 @@ def run_fmucontainer(ssp, components, set_name, step, stop):
     return {"time": r["time"][1:], **{n: r[f"{prefix}.{n}"][1:] for n in RECORDED}}
 
 
-def run(master, ssp):
-    """The master's run of the system: arrays of the plant's state after each step."""
+def run(master, ssp, **options):
+    """The master's run of the system: arrays of the plant's state after each
+    step. `options` go to the master (fmucontainer: `fmi_version`)."""
     components, set_name, step, stop = read_system(ssp)
     started = time.perf_counter()
-    result = globals()[f"run_{master}"](ssp, components, set_name, step, stop)
+    result = globals()[f"run_{master}"](ssp, components, set_name, step, stop, **options)
     result["seconds"] = time.perf_counter() - started
     return result
 

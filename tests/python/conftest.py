@@ -52,6 +52,20 @@ def fmu_path(request):
 
 
 @pytest.fixture(scope="session")
+def fmi3_dir(fmu_path):
+    """Where `cargo xtask fmu` writes the FMI 3.0 archives: `fmi3/` beside the FMU under test."""
+    return pathlib.Path(fmu_path).parent / "fmi3"
+
+
+@pytest.fixture(scope="session")
+def fmi3_path(fmu_path, fmi3_dir):
+    """The FMI 3.0 twin of the FMU under test."""
+    path = fmi3_dir / pathlib.Path(fmu_path).name
+    assert path.exists(), f"{path} missing: run `cargo xtask fmu`"
+    return str(path)
+
+
+@pytest.fixture(scope="session")
 def unzipped(fmu_path):
     directory = tempfile.mkdtemp(prefix="hexacopter-fmu-")
     extract(fmu_path, directory)

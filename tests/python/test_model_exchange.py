@@ -3,39 +3,22 @@ fmpy's CVode agree with Co-Simulation; the controller's samples are time
 events and the ground contact is a state event."""
 
 import ctypes
-import sys
 
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "scripts"))
-from scenario import load  # noqa: E402
-
-COMPARED = ["x", "y", "z", "roll", "pitch", "yaw"]
-
-
-def at_cs_times(me, cs):
-    """ME results are recorded at every event too; pick the last row at each CS time."""
-    idx = np.searchsorted(me["time"], cs["time"], side="right") - 1
-    assert np.max(np.abs(me["time"][idx] - cs["time"])) < 1e-12
-    return {k: me[k][idx] for k in COMPARED}
+from scenario_runs import ME_COMPARED, ME_TOLERANCE, assert_within, at_cs_times, load, run_model_exchange
 
 
 @pytest.mark.parametrize("name", ["section_4_1", "section_4_2"])
 def test_scenario_agrees_with_co_simulation(fmu_path, name):
-    """Within 1e-4 m and 1e-4 rad over the whole run. The 4.1 run ends about
-    1.4 km from the start (no position loop), so CVode runs at 1e-12: its
-    restarts at the 50 000 controller samples accumulate error otherwise."""
+    """Within ME_TOLERANCE (1e-4 m and 1e-4 rad) over the whole run, CVode at
+    1e-12 (see scenario_runs.py)."""
     s = load(name)
-    cs = simulate_fmu(fmu_path, output=COMPARED, **s.fmpy_arguments())
-    me = simulate_fmu(fmu_path, fmi_type="ModelExchange", relative_tolerance=1e-12, output=COMPARED,
-                      **s.fmpy_arguments())
-    me = at_cs_times(me, cs)
-    for k in COMPARED:
-        assert np.max(np.abs(me[k] - cs[k])) < 1e-4, k
+    cs = simulate_fmu(fmu_path, output=ME_COMPARED, **s.fmpy_arguments())
+    me = at_cs_times(run_model_exchange(fmu_path, s), cs)
+    assert_within(me, cs, ME_COMPARED, ME_TOLERANCE)
 
 
 def test_open_loop_climb_and_landing(fmu_path, starts):

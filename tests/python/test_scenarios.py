@@ -3,33 +3,20 @@ the acceptance criteria of the control issue and against the paper's design of
 each attitude loop (design.py), and the same runs through libcosimpy."""
 
 import math
-import sys
 
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import ROOT
 from cosim import simulate_cosim
 from design import ANGLE_ROUND_OFF, AXES, check_against_design
-
-sys.path.insert(0, str(ROOT / "scripts"))
-from scenario import load  # noqa: E402
+from scenario_runs import MOTORS, OUTPUTS, load, run
 
 DEG = math.pi / 180
-MOTORS = [f"motor_speed[{i}]" for i in range(1, 7)]
-OUTPUTS = ["x", "y", "z", "roll", "pitch", "yaw", "vz", *MOTORS]
 WRENCH = [x for name in ("thrust", "torque_roll", "torque_pitch", "torque_yaw") for x in (name, f"{name}_cmd")]
 # What design.py needs, at every controller sample.
 FINE = ["roll", "pitch", "yaw", "p", "q", "r", *MOTORS, *[f"{a}_cmd" for a in AXES],
         *[f"torque_{a}" for a in AXES], *[f"torque_{a}_cmd" for a in AXES]]
-
-
-def run(fmu_path, scenario, **changes):
-    args = scenario.fmpy_arguments()
-    args["start_values"].update(changes.pop("start_values", {}))
-    args.update(changes)
-    return simulate_fmu(fmu_path, output=OUTPUTS, **args)
 
 
 @pytest.fixture(scope="module")
