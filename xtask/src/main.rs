@@ -1,6 +1,6 @@
 //! Project automation, run as `cargo xtask <command>`:
-//! - `fmu`: build and package the three FMUs into `target/fmu/` and the
-//!   coupled systems into `systems/`
+//! - `fmu`: build and package the three FMUs into `target/fmu/` (FMI 2.0)
+//!   and `target/fmu/fmi3/` (FMI 3.0), and the coupled systems into `systems/`
 //! - `simulate [scenario] [--airframe NAME]`: a scenario through fmpy;
 //!   `simulate closed_loop [--master NAME]`: the coupled system through a master
 //! - `sweep studies/NAME.toml`: a Monte Carlo study on Dask
