@@ -99,4 +99,5 @@ def test_archive_is_reproducible(fmu_path, tmp_path):
     # And the FMUs under test are those archives, if they were built from this tree.
     if pathlib.Path(fmu_path).resolve() == (ROOT / "target/fmu/Hexacopter.fmu").resolve():
         for archive, built in zip(ARCHIVES, first):
-            assert (ROOT / "target" / archive).read_bytes() == built, f"target/{archive} is not what a clean build gives"
+            assert (ROOT / "target" / archive).read_bytes() == built, \
+                f"target/{archive} is not what a clean build gives"
