@@ -125,11 +125,24 @@ static void expect(const char *what, fmi3Status status, unsigned allowed, int er
 #define OK (1u << fmi3OK)
 #define WARN (1u << fmi3Warning)
 #define ERR (1u << fmi3Error)
+/* FMI 3.0 (2.3): an instance that returns fmi3Error is in Terminated. A call
+   that may be refused saves the state of the instance under test (`guarded`)
+   first and restores it after a refusal, so that the sequence goes on where
+   it was; the refusal itself is checked by `expect` before that. */
+static fmi3Instance guarded;
+static fmi3FMUState guard_state;
+static void guard(fmi3Instance c) { guarded = c; }
+static void unguard(void) {
+  if (guard_state) F.FreeFMUState(guarded, &guard_state);
+  guarded = NULL;
+}
 #define CALL(name, args, allowed)                                                 \
   do {                                                                            \
     int errors_before_ = messages[fmi3Error], all_before_ = all_messages();       \
+    int protect_ = ((allowed) & ERR) && guarded && F.GetFMUState(guarded, &guard_state) == fmi3OK; \
     fmi3Status status_ = F.name args;                                             \
     expect("fmi3" #name, status_, (allowed), errors_before_, all_before_);        \
+    if (protect_ && status_ == fmi3Error) F.SetFMUState(guarded, guard_state);    \
   } while (0)
 /* A call on a NULL instance: fmi3Error, and nothing logged. */
 #define NULL_CALL(name, args)                                                     \
@@ -148,7 +161,8 @@ static void expect(const char *what, fmi3Status status, unsigned allowed, int er
    FMI 2.0 model description. */
 static const fmi3ValueReference VR_Z = 3, VR_VZ = 6, VR_DER_VZ = 42, VR_Z0 = 212, VR_MASS = 200;
 static const fmi3ValueReference VR_CMD[6] = {100, 101, 102, 103, 104, 105};
-static const fmi3ValueReference VR_Z_REF = 111, VR_CONTROL_MODE = 0, VR_GROUND = 0;
+/* FMI 3.0 numbers Int32 variables from 1000 and Boolean ones from 2000 (unique across types). */
+static const fmi3ValueReference VR_Z_REF = 111, VR_CONTROL_MODE = 1000, VR_GROUND = 2000;
 /* Unknowns and knowns of the derivative checks. */
 static const fmi3ValueReference VR_DER_VX = 40, VR_DER_VY = 41, VR_DER_P = 47, VR_DER_MOTOR1 = 76;
 static const fmi3ValueReference VR_MOTOR_SPEED1 = 17, VR_AIRSPEED = 66;
@@ -500,6 +514,7 @@ static void null_instance(void) {
 
 static void co_simulation(void) {
   fmi3Instance c = cs_instance("cs");
+  guard(c);
   CALL(SetDebugLogging, (c, fmi3False, 0, NULL), OK);
   const fmi3String categories[] = {"logStatusError", "logStatusWarning"};
   CALL(SetDebugLogging, (c, fmi3True, 2, categories), OK);
@@ -582,7 +597,10 @@ static void co_simulation(void) {
   CALL(FreeFMUState, (fresh, &s2), OK);
   TRUE_OR_FAIL("fmi3FreeFMUState wrote NULL", s2 == NULL);
   CALL(FreeFMUState, (fresh, &s2), OK); /* NULL: nothing to do */
-  CALL(Terminate, (fresh), OK);
+  /* FMI 3.0 (2.3): the refusals above left `fresh` in Terminated. */
+  CALL(Terminate, (fresh), ERR);
+  TRUE_OR_FAIL("after an fmi3Error the instance is in Terminated",
+               strstr(last_message, "not allowed in state Terminated") != NULL);
   F.FreeInstance(fresh);
 
   /* Output derivatives; directional and adjoint derivatives along the inputs. */
@@ -668,6 +686,7 @@ static void co_simulation(void) {
   t = 0;
   step(c, &t, 3);
   CALL(Terminate, (c), OK);
+  unguard();
   F.FreeInstance(c);
   printf("fmi3FreeInstance done\n");
 }
@@ -685,6 +704,7 @@ static void model_exchange(void) {
     return;
   }
   fmi3Instance c = me_instance("me", fmi3True);
+  guard(c);
   TRUE_OR_FAIL("fmi3InstantiateModelExchange gave an instance", c != NULL);
   size_t nx = 0, nz = 0;
   CALL(GetNumberOfContinuousStates, (c, &nx), OK);
@@ -801,6 +821,7 @@ static void model_exchange(void) {
   CALL(Terminate, (c), OK); /* from Event Mode */
   CALL(GetContinuousStates, (c, x, NX), OK);
   CALL(Reset, (c), OK);
+  unguard();
   F.FreeInstance(c);
 }
 

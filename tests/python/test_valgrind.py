@@ -33,7 +33,8 @@ _COMMON_REFERENCES = {"z": 3, "vz": 6, "der(vz)": 42, "z0": 212, "mass": 200, "z
                       "ground_contact": 0, **{f"motor_speed_cmd[{i + 1}]": 100 + i for i in range(6)}}
 C_REFERENCES = {
     "fmi2": _COMMON_REFERENCES,
-    "fmi3": {**_COMMON_REFERENCES, "der(vx)": 40, "der(vy)": 41, "der(p)": 47, "der(motor_state[1])": 76,
+    # FMI 3.0 numbers Int32 variables from 1000 and Boolean ones from 2000.
+    "fmi3": {**_COMMON_REFERENCES, "control_mode": 1000, "ground_contact": 2000, "der(vx)": 40, "der(vy)": 41, "der(p)": 47, "der(motor_state[1])": 76,
              "motor_speed[1]": 17, "airspeed": 66, "vx": 4, "q1": 8, "p": 14, "motor_state[1]": 70,
              "wind_x": 112, "wind_y": 113, "force_ext_z": 117, "torque_ext_x": 118, "rotor_health[1]": 121,
              "motor_time_constant_up": 222, "motor_time_constant_down": 223, "Cd_x": 224, "Cd_y": 225,
@@ -114,8 +115,10 @@ def native_runs(program, fmu_binary):
 
 
 @pytest.mark.parametrize("version", SOURCES)
-def test_the_c_program_uses_the_right_value_references(version, vrs):
+def test_the_c_program_uses_the_right_value_references(version, vrs, fmi3_path):
     references = C_REFERENCES[version]
+    if version == "fmi3":
+        vrs = {v.name: v.valueReference for v in read_model_description(fmi3_path).modelVariables}
     assert {name: vrs[name] for name in references} == references
     # Every numeric reference the C program declares is one of these.
     declared = re.findall(r"\bVR_\w+(?:\[\d\])? = \{?([\d, ]+)\}?", SOURCES[version].read_text())

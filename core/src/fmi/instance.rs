@@ -7,7 +7,7 @@ use super::logger::{Category, Logger};
 use super::shared::SharedTable;
 use super::states::{CallTable, Interface, State, Version};
 use super::status::Status;
-use crate::variables::{Access, BaseType, Causality, FmuModel, Variability, Variable};
+use crate::variables::{fmi2_value_reference, Access, BaseType, Causality, FmuModel, Variability, Variable};
 
 /// A failed call: the status to return and the message to log.
 #[derive(Debug, Clone, PartialEq)]
@@ -163,12 +163,25 @@ impl<M: FmuModel> Instance<M> {
         Ok(Status::OK)
     }
 
-    pub(crate) fn find(&self, base: BaseType, vr: u32) -> Result<&Variable<M>, Failure> {
+    /// The index into the table of the variable of type `base` that this
+    /// version calls `vr` (FMI 3.0 numbers Int32 and Boolean variables in
+    /// blocks of their own: `variables::value_reference`).
+    #[inline]
+    fn index(&self, base: BaseType, vr: u32) -> Option<usize> {
+        let vr = match self.version {
+            Version::Fmi2 => vr,
+            Version::Fmi3 => fmi2_value_reference(base, vr)?,
+        };
         self.table.lookup[base as usize]
             .get(vr as usize)
             .copied()
             .flatten()
-            .map(|i| &self.table.variables[i as usize])
+            .map(|i| i as usize)
+    }
+
+    pub(crate) fn find(&self, base: BaseType, vr: u32) -> Result<&Variable<M>, Failure> {
+        self.index(base, vr)
+            .map(|i| &self.table.variables[i])
             .ok_or_else(|| {
                 error(format!(
                     "unknown {} value reference {vr}",
@@ -261,7 +274,7 @@ impl<M: FmuModel> Instance<M> {
         }
         for (vr, &raw) in vrs.iter().zip(values) {
             let value = convert(raw);
-            let index = self.table.lookup[base as usize][*vr as usize].expect("checked above") as usize;
+            let index = self.index(base, *vr).expect("checked above");
             let v = &self.table.variables[index];
             if v.causality == Causality::Parameter {
                 self.parameters_changed = true;
