@@ -75,7 +75,9 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Checks that `call` is legal in the current state.
-    #[inline]
+    // Always inlined, so that each exported function tests its own call's
+    // constant mask (the state check runs in every fmi2DoStep).
+    #[inline(always)]
     pub fn check_state<C: CallTable>(&self, call: C) -> Result<(), Failure> {
         if let Some(interface) = call.interface().filter(|&i| i != self.interface) {
             return Err(error(format!("only for {interface:?} instances")));

@@ -165,6 +165,7 @@ impl Call {
     }
 
     /// The interface a call belongs to; None for the common functions.
+    #[inline(always)]
     fn interface_of(self) -> Option<Interface> {
         match self {
             Self::SetRealInputDerivatives
@@ -198,13 +199,14 @@ impl CallTable for Call {
         self.function_name()
     }
 
+    #[inline(always)]
     fn interface(self) -> Option<Interface> {
         self.interface_of()
     }
 
     /// Inlined, so that a call known where it is checked (each fmi2
     /// function's own) tests a constant mask.
-    #[inline]
+    #[inline(always)]
     fn is_legal_in(self, state: State) -> bool {
         self.legal_states() & state.bit() != 0
     }
