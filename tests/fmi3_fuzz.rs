@@ -3030,23 +3030,12 @@ fn fuzz_the_fmi3_c_boundary() {
     );
 
     let watch = Arc::new(Watch::new(setting("TAIL").unwrap_or(TAIL)));
-    let dog = Arc::clone(&watch);
     let strict_for_dog = strict.clone();
-    std::thread::spawn(move || loop {
-        std::thread::sleep(Duration::from_millis(250));
-        let started = dog.started_ms.load(Ordering::Relaxed);
-        let now = dog.epoch.elapsed().as_millis() as u64;
-        if started != 0 && now.saturating_sub(started) as f64 > watchdog * 1e3 {
-            eprintln!(
-                "\nfmi3_fuzz FAILED: call #{} has not returned after {watchdog} s (a hang)\n  seed {seed} \
-                 (reproduce: FMI3_FUZZ_SEED={seed} FMI3_FUZZ_CALLS={}{})\n  last calls:\n{}",
-                dog.calls.load(Ordering::Relaxed),
-                dog.calls.load(Ordering::Relaxed),
-                strict_env(&strict_for_dog),
-                dog.tail_text()
-            );
-            std::process::abort();
-        }
+    watch.spawn_watchdog("fmi3_fuzz", watchdog, move |calls| {
+        format!(
+            "seed {seed} (reproduce: FMI3_FUZZ_SEED={seed} FMI3_FUZZ_CALLS={calls}{})",
+            strict_env(&strict_for_dog)
+        )
     });
 
     let mut fuzz = Fuzz::new(seed, strict.clone(), Arc::clone(&watch));

@@ -2929,23 +2929,12 @@ fn fuzz_the_c_boundary() {
         tail_len: env("FMI_FUZZ_TAIL").unwrap_or(TAIL),
     });
     // A call that never returns fails the run with its seed and calls.
-    let dog = Arc::clone(&watch);
     let strict_for_dog = strict.clone();
-    std::thread::spawn(move || loop {
-        std::thread::sleep(Duration::from_millis(250));
-        let started = dog.started_ms.load(Ordering::Relaxed);
-        let now = dog.epoch.elapsed().as_millis() as u64;
-        if started != 0 && now.saturating_sub(started) as f64 > watchdog * 1e3 {
-            eprintln!(
-                "\nfmi_fuzz FAILED: call #{} has not returned after {watchdog} s (a hang)\n  seed {seed} \
-                 (reproduce: FMI_FUZZ_SEED={seed} FMI_FUZZ_CALLS={}{})\n  last calls:\n{}",
-                dog.calls.load(Ordering::Relaxed),
-                dog.calls.load(Ordering::Relaxed),
-                strict_env(&strict_for_dog),
-                dog.tail_text()
-            );
-            std::process::abort();
-        }
+    watch.spawn_watchdog("fmi_fuzz", watchdog, move |calls| {
+        format!(
+            "seed {seed} (reproduce: FMI_FUZZ_SEED={seed} FMI_FUZZ_CALLS={calls}{})",
+            strict_env(&strict_for_dog)
+        )
     });
 
     // The run: a fixed number of calls (reproducible: CI), or until the

@@ -13,9 +13,9 @@
 
 use std::collections::VecDeque;
 use std::fmt::Write as _;
-use std::sync::atomic::AtomicU64;
-use std::sync::Mutex;
-use std::time::Instant;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
 use hexacopter::simulator::Simulator;
 use hexacopter::variables::{Access, BaseType, Causality, FmuModel, Slot, Variability};
@@ -396,6 +396,32 @@ pub struct Watch {
 }
 
 impl Watch {
+    /// Fails the run of `driver` when a call has not returned after
+    /// `limit_s` seconds (a hang), with the last calls and `reproduce(n)`,
+    /// how to repeat the run up to call n.
+    pub fn spawn_watchdog(
+        self: &Arc<Self>,
+        driver: &'static str,
+        limit_s: f64,
+        reproduce: impl Fn(u64) -> String + Send + 'static,
+    ) {
+        let dog = Arc::clone(self);
+        std::thread::spawn(move || loop {
+            std::thread::sleep(Duration::from_millis(250));
+            let started = dog.started_ms.load(Ordering::Relaxed);
+            let now = dog.epoch.elapsed().as_millis() as u64;
+            if started != 0 && now.saturating_sub(started) as f64 > limit_s * 1e3 {
+                let calls = dog.calls.load(Ordering::Relaxed);
+                eprintln!(
+                    "\n{driver} FAILED: call #{calls} has not returned after {limit_s} s (a hang)\n  {}\n  last calls:\n{}",
+                    reproduce(calls),
+                    dog.tail_text()
+                );
+                std::process::abort();
+            }
+        });
+    }
+
     pub fn tail_text(&self) -> String {
         let tail = self.tail.lock().unwrap_or_else(|e| e.into_inner());
         tail.iter().fold(String::new(), |mut s, line| {
