@@ -690,7 +690,7 @@ impl Fuzz {
             rng: Rng(seed),
             seed,
             strict,
-            table: Table::new(),
+            table: Table::fmi3(),
             token: CString::new(guid::<Simulator>()).unwrap(),
             insts: vec![],
             next_id: 0,

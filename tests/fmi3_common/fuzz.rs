@@ -177,7 +177,18 @@ pub struct Table {
 }
 
 impl Table {
+    /// The table with FMI 2.0's value references.
     pub fn new() -> Self {
+        Self::numbered(|v| v.value_reference)
+    }
+
+    /// The table with FMI 3.0's value references (unique across types:
+    /// Int32 from 1000, Boolean from 2000).
+    pub fn fmi3() -> Self {
+        Self::numbered(|v| v.fmi3_value_reference())
+    }
+
+    fn numbered(vr: impl Fn(&hexacopter::variables::Variable<Simulator>) -> u32) -> Self {
         let model = Simulator::default();
         let raw = Simulator::variables();
         let derivative_of: Vec<&str> = raw.iter().filter_map(|v| v.derivative_of).collect();
@@ -197,7 +208,7 @@ impl Table {
                 );
                 Var {
                     name: v.name.to_string(),
-                    vr: v.value_reference,
+                    vr: vr(v),
                     base,
                     causality: v.causality,
                     tunable: v.variability == Variability::Tunable,
