@@ -7,10 +7,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::variables::BaseType;
 
-/// Declares a version's `Call`, every function that takes an instance, and
-/// its names (`prefix` and the call) from one list.
+/// Declares a version's `Call`, every function that takes an instance, its
+/// names (`prefix` and the call) from one list, and its [`CallTable`] from
+/// the `legal_states` mask and `interface_of` the version writes.
 macro_rules! calls {
-    ($prefix:literal, $($call:ident),* $(,)?) => {
+    ($version:expr, $prefix:literal, $($call:ident),* $(,)?) => {
         /// Every FMI function that takes an instance.
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         #[allow(missing_docs)]
@@ -18,12 +19,25 @@ macro_rules! calls {
             $($call),*
         }
 
-        impl Call {
-            /// The exported function's name, for messages.
-            pub fn function_name(self) -> &'static str {
+        impl CallTable for Call {
+            const VERSION: Version = $version;
+
+            fn name(self) -> &'static str {
                 match self {
                     $(Self::$call => concat!($prefix, stringify!($call)),)*
                 }
+            }
+
+            #[inline(always)]
+            fn interface(self) -> Option<Interface> {
+                self.interface_of()
+            }
+
+            // Always inlined, so that a call known where it is checked (each
+            // exported function's own) tests a constant mask.
+            #[inline(always)]
+            fn is_legal_in(self, state: State) -> bool {
+                self.legal_states() & state.bit() != 0
             }
         }
     };

@@ -5,6 +5,7 @@ use crate::fmi::states::{calls, mask, CallTable, Version};
 pub use crate::fmi::states::{Interface, State};
 
 calls!(
+    Version::Fmi2,
     "fmi2",
     SetDebugLogging,
     FreeInstance,
@@ -189,25 +190,5 @@ impl Call {
             | Self::GetNominalsOfContinuousStates => Some(Interface::ModelExchange),
             _ => None,
         }
-    }
-}
-
-impl CallTable for Call {
-    const VERSION: Version = Version::Fmi2;
-
-    fn name(self) -> &'static str {
-        self.function_name()
-    }
-
-    #[inline(always)]
-    fn interface(self) -> Option<Interface> {
-        self.interface_of()
-    }
-
-    /// Inlined, so that a call known where it is checked (each fmi2
-    /// function's own) tests a constant mask.
-    #[inline(always)]
-    fn is_legal_in(self, state: State) -> bool {
-        self.legal_states() & state.bit() != 0
     }
 }

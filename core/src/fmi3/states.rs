@@ -10,6 +10,7 @@ use crate::fmi::states::{calls, mask, CallTable, Version};
 pub use crate::fmi::states::{Interface, State};
 
 calls!(
+    Version::Fmi3,
     "fmi3",
     SetDebugLogging,
     FreeInstance,
@@ -224,25 +225,5 @@ impl Call {
             | Self::GetNumberOfContinuousStates => Some(Interface::ModelExchange),
             _ => None,
         }
-    }
-}
-
-impl CallTable for Call {
-    const VERSION: Version = Version::Fmi3;
-
-    fn name(self) -> &'static str {
-        self.function_name()
-    }
-
-    #[inline(always)]
-    fn interface(self) -> Option<Interface> {
-        self.interface_of()
-    }
-
-    /// Inlined, so that a call known where it is checked (each fmi3
-    /// function's own) tests a constant mask.
-    #[inline(always)]
-    fn is_legal_in(self, state: State) -> bool {
-        self.legal_states() & state.bit() != 0
     }
 }
