@@ -1,10 +1,10 @@
-//! The hot path allocates nothing: fmi2DoStep (and fmi2SetReal/fmi2GetReal of
-//! a few variables around it, as a master calls them) in every control mode,
-//! counted by a global allocator that wraps the system's.
+//! The hot path allocates nothing: fmi2DoStep and fmi3DoStep (and the
+//! Set/Get of a few variables around them, as a master calls them) in every
+//! control mode, counted by a global allocator that wraps the system's.
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::ffi::c_char;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use hexacopter::fmi2::ffi::*;
 use hexacopter::fmi2::types::fmi2Status::{self, fmi2OK};
@@ -14,18 +14,23 @@ use hexacopter::variables::guid;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
 thread_local! {
-    /// Only the test's own thread is counted: the test harness's threads
-    /// (output capture, slow-test reports) allocate too.
-    static COUNTED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    /// Only a test's own thread is counted, each on its own: the test
+    /// harness's threads (output capture, slow-test reports) and the other
+    /// tests, which run in parallel, allocate too.
+    static COUNTED: Cell<bool> = const { Cell::new(false) };
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
 }
 
 fn count() {
     if COUNTED.try_with(|c| c.get()).unwrap_or(false) {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
     }
+}
+
+/// This thread's allocations so far.
+fn allocations() -> usize {
+    ALLOCATIONS.with(|n| n.get())
 }
 
 // SAFETY: forwards to the system allocator; only counts.
@@ -100,7 +105,7 @@ fn do_step_does_not_allocate() {
             // One step first: lazily built state (if any) is not the hot path.
             assert_eq!(fmi2DoStep(c, t, 1e-3, 1), fmi2OK);
             t += 1e-3;
-            let before = ALLOCATIONS.load(Ordering::Relaxed);
+            let before = allocations();
             for _ in 0..2000 {
                 assert_eq!(
                     fmi2SetReal(c, inputs.as_ptr(), inputs.len(), values.as_ptr()),
@@ -113,12 +118,79 @@ fn do_step_does_not_allocate() {
                 );
                 t += 1e-3;
             }
-            let allocations = ALLOCATIONS.load(Ordering::Relaxed) - before;
+            let allocations = allocations() - before;
             fmi2FreeInstance(c);
             assert!(read.iter().all(|v| v.is_finite()));
             assert_eq!(
                 allocations, 0,
                 "control_mode {mode}: {allocations} allocations in 2000 steps"
+            );
+        }
+    }
+}
+
+#[test]
+fn fmi3_do_step_does_not_allocate() {
+    use hexacopter::fmi3::ffi::*;
+    use hexacopter::fmi3::types::{fmi3Status, FMI3_FALSE};
+    COUNTED.with(|c| c.set(true));
+    let token = std::ffi::CString::new(guid::<Simulator>()).unwrap();
+    for mode in [0, 1, 2] {
+        // SAFETY: valid arguments as the standard describes them (no logger).
+        unsafe {
+            let c = fmi3InstantiateCoSimulation(
+                c"hot3".as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                FMI3_FALSE,
+                FMI3_FALSE,
+                FMI3_FALSE,
+                FMI3_FALSE,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                None,
+                None,
+            );
+            assert!(!c.is_null());
+            // FMI 3.0 numbers Int32 variables from 1000: control_mode is 1000.
+            let (mode_vr, z0_vr) = (1000u32, 212u32);
+            assert_eq!(fmi3SetInt32(c, &mode_vr, 1, &mode, 1), fmi3Status::OK);
+            assert_eq!(fmi3SetFloat64(c, &z0_vr, 1, &5.0, 1), fmi3Status::OK);
+            assert_eq!(
+                fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 0, 0.0),
+                fmi3Status::OK
+            );
+            assert!(fmi3ExitInitializationMode(c) <= fmi3Status::Warning);
+            let inputs = [100u32, 101, 102, 103, 104, 105, 109, 110, 111];
+            let values = [290.0, 280.0, 290.0, 280.0, 290.0, 280.0, 10.0, 5.0, 5.0];
+            let outputs = [1u32, 2, 3, 11, 12, 13, 17];
+            let mut read = [0.0; 7];
+            let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, 0.0);
+            let mut t = 0.0;
+            let mut step =
+                |t: f64| fmi3DoStep(c, t, 1e-3, 1, &mut event, &mut terminate, &mut early, &mut last);
+            assert_eq!(step(t), fmi3Status::OK);
+            t += 1e-3;
+            let before = allocations();
+            for _ in 0..2000 {
+                assert_eq!(
+                    fmi3SetFloat64(c, inputs.as_ptr(), inputs.len(), values.as_ptr(), values.len()),
+                    fmi3Status::OK
+                );
+                assert_eq!(step(t), fmi3Status::OK);
+                assert_eq!(
+                    fmi3GetFloat64(c, outputs.as_ptr(), outputs.len(), read.as_mut_ptr(), read.len()),
+                    fmi3Status::OK
+                );
+                t += 1e-3;
+            }
+            let allocations = allocations() - before;
+            fmi3FreeInstance(c);
+            assert!(read.iter().all(|v| v.is_finite()));
+            assert_eq!(
+                allocations, 0,
+                "control_mode {mode}: {allocations} allocations in 2000 FMI 3.0 steps"
             );
         }
     }
