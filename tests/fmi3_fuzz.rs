@@ -74,7 +74,6 @@ use std::ffi::{c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::atomic::Ordering;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
 
 use fmi3_common::fuzz::*;
 use fmi3_common::{log_message, Log3, Msg3};
@@ -3039,26 +3038,8 @@ fn fuzz_the_fmi3_c_boundary() {
     });
 
     let mut fuzz = Fuzz::new(seed, strict.clone(), Arc::clone(&watch));
-    let checkpoint_at = fixed_calls.map_or(REPRO_CALLS, |n| n.min(REPRO_CALLS));
-    let mut checkpoint = (checkpoint_at == 0).then_some((0, fuzz.digest));
-    let start = Instant::now();
-    let deadline = start + Duration::from_secs_f64(seconds);
-    loop {
-        let more = match fixed_calls {
-            Some(n) => fuzz.calls < n,
-            None => fuzz.calls < MIN_CALLS || Instant::now() < deadline,
-        };
-        if !more {
-            break;
-        }
-        fuzz.step();
-        if checkpoint.is_none() && fuzz.calls >= checkpoint_at {
-            checkpoint = Some((fuzz.calls, fuzz.digest));
-        }
-    }
-    let (calls, digest) = (fuzz.calls, fuzz.digest);
-    fuzz.teardown();
-    let elapsed = start.elapsed().as_secs_f64();
+    let plan = Plan::new(fixed_calls, seconds, MIN_CALLS, REPRO_CALLS);
+    let (checkpoint, (calls, digest), elapsed) = plan.run(&mut fuzz);
 
     println!(
         "fmi3_fuzz: {calls} calls ({} probes) in {elapsed:.1} s: {:.0} calls/s, seed {seed}, digest {digest:016x}",
@@ -3145,20 +3126,20 @@ fn fuzz_the_fmi3_c_boundary() {
     }
 
     // Reproducibility: the same seed makes the same calls with the same statuses.
-    let (at, expected) = checkpoint.expect("the run made at least the checkpoint's calls");
-    let mut again = Fuzz::new(seed, strict, watch);
-    while again.calls < checkpoint_at {
-        again.step();
+    plan.assert_repeats("fmi3_fuzz", seed, Fuzz::new(seed, strict, watch), checkpoint);
+}
+
+impl Driver for Fuzz {
+    fn step(&mut self) {
+        Fuzz::step(self)
     }
-    let repeated = (again.calls, again.digest);
-    again.teardown();
-    println!(
-        "fmi3_fuzz: digest {expected:016x} after {at} calls, {:016x} when repeated",
-        repeated.1
-    );
-    assert_eq!(
-        repeated,
-        (at, expected),
-        "seed {seed} did not repeat its first {at} calls and statuses (calls, digest)"
-    );
+    fn calls(&self) -> u64 {
+        self.calls
+    }
+    fn digest(&self) -> u64 {
+        self.digest
+    }
+    fn teardown(&mut self) {
+        Fuzz::teardown(self)
+    }
 }

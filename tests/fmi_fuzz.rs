@@ -74,7 +74,7 @@ use std::ffi::{c_char, c_int, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use fmi_common::{callbacks, Log, Msg};
 use fuzz::*;
@@ -2940,26 +2940,8 @@ fn fuzz_the_c_boundary() {
     // The run: a fixed number of calls (reproducible: CI), or until the
     // deadline but at least MIN_CALLS (local exploration).
     let mut fuzz = Fuzz::new(seed, strict.clone(), Arc::clone(&watch));
-    let checkpoint_at = fixed_calls.map_or(REPRO_CALLS, |n| n.min(REPRO_CALLS));
-    let mut checkpoint = (checkpoint_at == 0).then_some((0, fuzz.digest));
-    let start = Instant::now();
-    let deadline = start + Duration::from_secs_f64(seconds);
-    loop {
-        let more = match fixed_calls {
-            Some(n) => fuzz.calls < n,
-            None => fuzz.calls < MIN_CALLS || Instant::now() < deadline,
-        };
-        if !more {
-            break;
-        }
-        fuzz.step();
-        if checkpoint.is_none() && fuzz.calls >= checkpoint_at {
-            checkpoint = Some((fuzz.calls, fuzz.digest));
-        }
-    }
-    let (calls, digest) = (fuzz.calls, fuzz.digest);
-    fuzz.teardown();
-    let elapsed = start.elapsed().as_secs_f64();
+    let plan = Plan::new(fixed_calls, seconds, MIN_CALLS, REPRO_CALLS);
+    let (checkpoint, (calls, digest), elapsed) = plan.run(&mut fuzz);
 
     println!(
         "fmi_fuzz: {calls} calls ({} of them probes) in {elapsed:.1} s: {:.0} calls/s, seed {seed}, \
@@ -3029,20 +3011,20 @@ fn fuzz_the_c_boundary() {
 
     // Reproducibility: the same seed and count make the same calls with the
     // same statuses (a second, short run against the first one's digest there).
-    let (at, expected) = checkpoint.expect("the run made at least the checkpoint's calls");
-    let mut again = Fuzz::new(seed, strict, watch);
-    while again.calls < checkpoint_at {
-        again.step();
+    plan.assert_repeats("fmi_fuzz", seed, Fuzz::new(seed, strict, watch), checkpoint);
+}
+
+impl Driver for Fuzz {
+    fn step(&mut self) {
+        Fuzz::step(self)
     }
-    let repeated = (again.calls, again.digest);
-    again.teardown();
-    println!(
-        "fmi_fuzz: digest {expected:016x} after {at} calls, {:016x} when repeated",
-        repeated.1
-    );
-    assert_eq!(
-        repeated,
-        (at, expected),
-        "seed {seed} did not repeat its first {at} calls and statuses (calls, digest)"
-    );
+    fn calls(&self) -> u64 {
+        self.calls
+    }
+    fn digest(&self) -> u64 {
+        self.digest
+    }
+    fn teardown(&mut self) {
+        Fuzz::teardown(self)
+    }
 }

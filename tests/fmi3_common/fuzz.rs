@@ -593,3 +593,89 @@ pub fn zero_quaternion(x: &[f64]) -> (bool, bool) {
     let zero = largest <= 0.5e-12;
     (zero, !zero && largest <= 1e-12)
 }
+
+// ---------------------------------------------------------------- the run
+
+/// What the run loop needs of a driver.
+pub trait Driver {
+    /// Makes one call.
+    fn step(&mut self);
+    /// Calls made so far.
+    fn calls(&self) -> u64;
+    /// The digest of the calls and their statuses so far.
+    fn digest(&self) -> u64;
+    /// Frees every instance.
+    fn teardown(&mut self);
+}
+
+/// How long a run goes: `fixed_calls` calls (CI: the same sequence however
+/// fast the machine), or until `seconds` but at least `min_calls`; and after
+/// how many calls its digest is kept for the reproducibility check.
+pub struct Plan {
+    pub fixed_calls: Option<u64>,
+    pub seconds: f64,
+    pub min_calls: u64,
+    pub checkpoint_at: u64,
+}
+
+impl Plan {
+    pub fn new(fixed_calls: Option<u64>, seconds: f64, min_calls: u64, repro_calls: u64) -> Self {
+        let checkpoint_at = fixed_calls.map_or(repro_calls, |n| n.min(repro_calls));
+        Self {
+            fixed_calls,
+            seconds,
+            min_calls,
+            checkpoint_at,
+        }
+    }
+
+    /// Runs `fuzz` to the plan's end and tears it down; returns the
+    /// (calls, digest) at the checkpoint, at the end, and the seconds taken.
+    pub fn run(&self, fuzz: &mut impl Driver) -> ((u64, u64), (u64, u64), f64) {
+        let mut checkpoint = (self.checkpoint_at == 0).then_some((0, fuzz.digest()));
+        let start = Instant::now();
+        let deadline = start + Duration::from_secs_f64(self.seconds);
+        loop {
+            let more = match self.fixed_calls {
+                Some(n) => fuzz.calls() < n,
+                None => fuzz.calls() < self.min_calls || Instant::now() < deadline,
+            };
+            if !more {
+                break;
+            }
+            fuzz.step();
+            if checkpoint.is_none() && fuzz.calls() >= self.checkpoint_at {
+                checkpoint = Some((fuzz.calls(), fuzz.digest()));
+            }
+        }
+        let end = (fuzz.calls(), fuzz.digest());
+        fuzz.teardown();
+        let checkpoint = checkpoint.expect("the run made at least the checkpoint's calls");
+        (checkpoint, end, start.elapsed().as_secs_f64())
+    }
+
+    /// Reproducibility: a second driver from the same seed makes the same
+    /// calls with the same statuses up to the checkpoint.
+    pub fn assert_repeats(
+        &self,
+        driver: &str,
+        seed: u64,
+        mut again: impl Driver,
+        (at, expected): (u64, u64),
+    ) {
+        while again.calls() < self.checkpoint_at {
+            again.step();
+        }
+        let repeated = (again.calls(), again.digest());
+        again.teardown();
+        println!(
+            "{driver}: digest {expected:016x} after {at} calls, {:016x} when repeated",
+            repeated.1
+        );
+        assert_eq!(
+            repeated,
+            (at, expected),
+            "seed {seed} did not repeat its first {at} calls and statuses (calls, digest)"
+        );
+    }
+}
