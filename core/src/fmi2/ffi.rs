@@ -230,16 +230,7 @@ pub unsafe fn fmi2GetReal<M: SerializableModel>(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    get_values::<M, _>(
-        c,
-        Call::GetReal,
-        BaseType::Real,
-        (vr, nvr, value),
-        |access, model| match access {
-            Access::Real { get, .. } => Some(get(model)),
-            _ => None,
-        },
-    )
+    get_values::<M, _>(c, Call::GetReal, BaseType::Real, (vr, nvr, value), Access::real)
 }
 
 /// fmi2GetInteger.
@@ -257,10 +248,7 @@ pub unsafe fn fmi2GetInteger<M: SerializableModel>(
         Call::GetInteger,
         BaseType::Integer,
         (vr, nvr, value),
-        |access, model| match access {
-            Access::Integer { get, .. } => Some(get(model)),
-            _ => None,
-        },
+        Access::integer,
     )
 }
 
@@ -279,10 +267,7 @@ pub unsafe fn fmi2GetBoolean<M: SerializableModel>(
         Call::GetBoolean,
         BaseType::Boolean,
         (vr, nvr, value),
-        |access, model| match access {
-            Access::Boolean { get, .. } => Some(boolean(get(model))),
-            _ => None,
-        },
+        |access, model| access.boolean(model).map(boolean),
     )
 }
 
@@ -302,11 +287,7 @@ pub unsafe fn fmi2SetReal<M: SerializableModel>(
         BaseType::Real,
         (vr, nvr, value),
         |v| v,
-        |access, model, x| {
-            if let Access::Real { set: Some(set), .. } = access {
-                set(model, x)
-            }
-        },
+        Access::set_real,
     )
 }
 
@@ -326,11 +307,7 @@ pub unsafe fn fmi2SetInteger<M: SerializableModel>(
         BaseType::Integer,
         (vr, nvr, value),
         |v| v,
-        |access, model, x| {
-            if let Access::Integer { set: Some(set), .. } = access {
-                set(model, x)
-            }
-        },
+        Access::set_integer,
     )
 }
 
@@ -350,11 +327,7 @@ pub unsafe fn fmi2SetBoolean<M: SerializableModel>(
         BaseType::Boolean,
         (vr, nvr, value),
         |v| v != FMI2_FALSE,
-        |access, model, x| {
-            if let Access::Boolean { set: Some(set), .. } = access {
-                set(model, x)
-            }
-        },
+        Access::set_boolean,
     )
 }
 

@@ -352,10 +352,7 @@ pub unsafe fn fmi3GetFloat64<M: SerializableModel>(
         Call::GetFloat64,
         BaseType::Real,
         (valueReferences, nValueReferences, values, nValues),
-        |access, model| match access {
-            Access::Real { get, .. } => Some(get(model)),
-            _ => None,
-        },
+        Access::real,
     )
 }
 
@@ -375,10 +372,7 @@ pub unsafe fn fmi3GetInt32<M: SerializableModel>(
         Call::GetInt32,
         BaseType::Integer,
         (valueReferences, nValueReferences, values, nValues),
-        |access, model| match access {
-            Access::Integer { get, .. } => Some(get(model)),
-            _ => None,
-        },
+        Access::integer,
     )
 }
 
@@ -398,10 +392,7 @@ pub unsafe fn fmi3GetBoolean<M: SerializableModel>(
         Call::GetBoolean,
         BaseType::Boolean,
         (valueReferences, nValueReferences, values, nValues),
-        |access, model| match access {
-            Access::Boolean { get, .. } => Some(boolean(get(model))),
-            _ => None,
-        },
+        |access, model| access.boolean(model).map(boolean),
     )
 }
 
@@ -422,11 +413,7 @@ pub unsafe fn fmi3SetFloat64<M: SerializableModel>(
         BaseType::Real,
         (valueReferences, nValueReferences, values, nValues),
         |v| v,
-        |access, model, x| {
-            if let Access::Real { set: Some(set), .. } = access {
-                set(model, x)
-            }
-        },
+        Access::set_real,
     )
 }
 
@@ -447,11 +434,7 @@ pub unsafe fn fmi3SetInt32<M: SerializableModel>(
         BaseType::Integer,
         (valueReferences, nValueReferences, values, nValues),
         |v| v,
-        |access, model, x| {
-            if let Access::Integer { set: Some(set), .. } = access {
-                set(model, x)
-            }
-        },
+        Access::set_integer,
     )
 }
 
@@ -472,11 +455,7 @@ pub unsafe fn fmi3SetBoolean<M: SerializableModel>(
         BaseType::Boolean,
         (valueReferences, nValueReferences, values, nValues),
         is_true,
-        |access, model, x| {
-            if let Access::Boolean { set: Some(set), .. } = access {
-                set(model, x)
-            }
-        },
+        Access::set_boolean,
     )
 }
 

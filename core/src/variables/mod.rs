@@ -72,6 +72,53 @@ pub enum Access<M> {
     },
 }
 
+impl<M> Access<M> {
+    /// The value of a Real variable; None for another type.
+    pub fn real(&self, model: &M) -> Option<f64> {
+        match self {
+            Self::Real { get, .. } => Some(get(model)),
+            _ => None,
+        }
+    }
+
+    /// The value of an Integer variable; None for another type.
+    pub fn integer(&self, model: &M) -> Option<i32> {
+        match self {
+            Self::Integer { get, .. } => Some(get(model)),
+            _ => None,
+        }
+    }
+
+    /// The value of a Boolean variable; None for another type.
+    pub fn boolean(&self, model: &M) -> Option<bool> {
+        match self {
+            Self::Boolean { get, .. } => Some(get(model)),
+            _ => None,
+        }
+    }
+
+    /// Writes a writable Real variable; nothing for any other.
+    pub fn set_real(&self, model: &mut M, x: f64) {
+        if let Self::Real { set: Some(set), .. } = self {
+            set(model, x)
+        }
+    }
+
+    /// Writes a writable Integer variable; nothing for any other.
+    pub fn set_integer(&self, model: &mut M, x: i32) {
+        if let Self::Integer { set: Some(set), .. } = self {
+            set(model, x)
+        }
+    }
+
+    /// Writes a writable Boolean variable; nothing for any other.
+    pub fn set_boolean(&self, model: &mut M, x: bool) {
+        if let Self::Boolean { set: Some(set), .. } = self {
+            set(model, x)
+        }
+    }
+}
+
 /// Where a variable sits in the model's linearization
 /// ([`FmuModel::directional_derivative`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
