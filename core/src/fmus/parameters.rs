@@ -1,10 +1,10 @@
 //! Parameters that more than one FMU has, under the same names, value
-//! references and units: the airframe data the allocation needs, and the
-//! controller's mode, period, limits and gains. The hexacopter (its internal
+//! references and units: the airframe data the allocation needs, the
+//! controller's mode, period, limits and gains, and the set-point inputs. The hexacopter (its internal
 //! controller) and the controller FMU both hold them in a
 //! [`crate::simulator::Parameters`].
 
-use crate::control::{ControlMode, Gains};
+use crate::control::{ControlMode, Gains, Setpoints};
 use crate::simulator::Parameters;
 use crate::variables::Variable;
 
@@ -16,6 +16,55 @@ pub trait Configured: Sized + 'static {
     fn params_mut(&mut self) -> &mut Parameters;
     /// Changes the gains (tunable: they apply at the next controller sample).
     fn set_gains(&mut self, change: impl FnOnce(&mut Gains));
+    /// The set points the controller follows.
+    fn setpoints(&self) -> &Setpoints;
+    /// The set points, to change them (inputs).
+    fn setpoints_mut(&mut self) -> &mut Setpoints;
+}
+
+/// A set-point input at `setpoints.$field`.
+macro_rules! set_point {
+    ($name:literal, $vr:expr, $unit:literal, $desc:literal, $field:ident) => {
+        Variable::input(
+            $name,
+            $vr,
+            $unit,
+            $desc,
+            |s: &M| s.setpoints().$field,
+            |s: &mut M, x| s.setpoints_mut().$field = x,
+        )
+    };
+}
+
+/// The set points of control modes 1 and 2 (attitude and altitude; position
+/// and yaw), in the order roll, pitch, yaw, x, y, z.
+pub fn set_point_inputs<M: Configured>() -> Vec<Variable<M>> {
+    vec![
+        set_point!("roll_ref", 106, "rad", "Roll set point (control_mode 1)", roll).display("deg"),
+        set_point!("pitch_ref", 107, "rad", "Pitch set point (control_mode 1)", pitch).display("deg"),
+        set_point!("yaw_ref", 108, "rad", "Yaw set point (control_modes 1, 2)", yaw).display("deg"),
+        set_point!(
+            "x_ref",
+            109,
+            "m",
+            "Position x set point, earth frame (control_mode 2)",
+            x
+        ),
+        set_point!(
+            "y_ref",
+            110,
+            "m",
+            "Position y set point, earth frame (control_mode 2)",
+            y
+        ),
+        set_point!(
+            "z_ref",
+            111,
+            "m",
+            "Altitude set point, earth frame (control_modes 1, 2)",
+            z
+        ),
+    ]
 }
 
 /// A Real parameter at `params.$path`.

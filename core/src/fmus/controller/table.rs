@@ -5,7 +5,7 @@
 
 use super::Controller;
 use crate::control::ControlMode;
-use crate::fmus::parameters::{allocation_parameters, controller_parameters, Configured};
+use crate::fmus::parameters::{allocation_parameters, controller_parameters, set_point_inputs, Configured};
 use crate::model::ROTOR_COUNT;
 use crate::simulator::{Parameters, SimError};
 use crate::variables::{FmuInfo, FmuModel, Notice, Variable};
@@ -26,20 +26,6 @@ macro_rules! measured {
             $desc,
             |c| c.measured.$field[$k],
             |c, x| c.measured.$field[$k] = x,
-        )
-    };
-}
-
-/// A set point input at `setpoints.$field`.
-macro_rules! set_point {
-    ($name:literal, $vr:expr, $unit:literal, $desc:literal, $field:ident) => {
-        V::input(
-            $name,
-            $vr,
-            $unit,
-            $desc,
-            |c| c.setpoints.$field,
-            |c, x| c.setpoints.$field = x,
         )
     };
 }
@@ -75,31 +61,8 @@ fn inputs() -> Vec<V> {
         measured!("p", 14, "rad/s", "Measured roll rate, body x", rates[0]).display("deg/s"),
         measured!("q", 15, "rad/s", "Measured pitch rate, body y", rates[1]).display("deg/s"),
         measured!("r", 16, "rad/s", "Measured yaw rate, body z", rates[2]).display("deg/s"),
-        set_point!("roll_ref", 106, "rad", "Roll set point (control_mode 1)", roll).display("deg"),
-        set_point!("pitch_ref", 107, "rad", "Pitch set point (control_mode 1)", pitch).display("deg"),
-        set_point!("yaw_ref", 108, "rad", "Yaw set point (control_modes 1, 2)", yaw).display("deg"),
-        set_point!(
-            "x_ref",
-            109,
-            "m",
-            "Position x set point, earth frame (control_mode 2)",
-            x
-        ),
-        set_point!(
-            "y_ref",
-            110,
-            "m",
-            "Position y set point, earth frame (control_mode 2)",
-            y
-        ),
-        set_point!(
-            "z_ref",
-            111,
-            "m",
-            "Altitude set point, earth frame (control_modes 1, 2)",
-            z
-        ),
     ];
+    v.extend(set_point_inputs());
     macro_rules! health {
         ($k:literal) => {
             V::input(
@@ -226,6 +189,14 @@ impl Configured for Controller {
 
     fn set_gains(&mut self, change: impl FnOnce(&mut crate::control::Gains)) {
         Controller::set_gains(self, change)
+    }
+
+    fn setpoints(&self) -> &crate::control::Setpoints {
+        &self.setpoints
+    }
+
+    fn setpoints_mut(&mut self) -> &mut crate::control::Setpoints {
+        &mut self.setpoints
     }
 }
 

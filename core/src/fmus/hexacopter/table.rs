@@ -2,7 +2,7 @@
 //! in docs/interface.md, whose variable tables are generated from this one.
 
 use crate::control::ControlMode;
-use crate::fmus::parameters::{allocation_parameters, controller_parameters, Configured};
+use crate::fmus::parameters::{allocation_parameters, controller_parameters, set_point_inputs, Configured};
 use crate::model::{ROTOR_COUNT, VEHICLE_STATE_COUNT};
 use crate::simulator::{Simulator, EVENT_INDICATOR_COUNT, LINEARIZED_INPUT_COUNT, LINEARIZED_OUTPUT_COUNT};
 use crate::variables::{FmuInfo, FmuModel, Notice, Slot, Variable};
@@ -373,21 +373,6 @@ fn state_derivatives() -> Vec<V> {
     ]
 }
 
-/// A set point input `inputs.$field` with its slope `input_slopes.$field`.
-macro_rules! set_point {
-    ($name:literal, $vr:expr, $unit:literal, $desc:literal, $field:ident) => {
-        V::input(
-            $name,
-            $vr,
-            $unit,
-            $desc,
-            |s| s.inputs.$field,
-            |s, x| s.inputs.$field = x,
-        )
-        .with_slope(|s, rate| s.input_slopes.$field = rate)
-    };
-}
-
 fn inputs() -> Vec<V> {
     let mut v: Vec<V> = per_motor!(
         input,
@@ -401,32 +386,21 @@ fn inputs() -> Vec<V> {
     )
     .into();
     v.extend(surroundings());
-    v.extend([
-        set_point!("roll_ref", 106, "rad", "Roll set point (control_mode 1)", roll).display("deg"),
-        set_point!("pitch_ref", 107, "rad", "Pitch set point (control_mode 1)", pitch).display("deg"),
-        set_point!("yaw_ref", 108, "rad", "Yaw set point (control_modes 1, 2)", yaw).display("deg"),
-        set_point!(
-            "x_ref",
-            109,
-            "m",
-            "Position x set point, earth frame (control_mode 2)",
-            x
-        ),
-        set_point!(
-            "y_ref",
-            110,
-            "m",
-            "Position y set point, earth frame (control_mode 2)",
-            y
-        ),
-        set_point!(
-            "z_ref",
-            111,
-            "m",
-            "Altitude set point, earth frame (control_modes 1, 2)",
-            z
-        ),
-    ]);
+    // The set points ramp over a step with fmi2SetRealInputDerivatives.
+    let slopes: [fn(&mut Simulator, f64); 6] = [
+        |s, rate| s.input_slopes.roll = rate,
+        |s, rate| s.input_slopes.pitch = rate,
+        |s, rate| s.input_slopes.yaw = rate,
+        |s, rate| s.input_slopes.x = rate,
+        |s, rate| s.input_slopes.y = rate,
+        |s, rate| s.input_slopes.z = rate,
+    ];
+    v.extend(
+        set_point_inputs()
+            .into_iter()
+            .zip(slopes)
+            .map(|(v, slope)| v.with_slope(slope)),
+    );
     v
 }
 
@@ -863,6 +837,14 @@ impl Configured for Simulator {
 
     fn set_gains(&mut self, change: impl FnOnce(&mut crate::control::Gains)) {
         Simulator::set_gains(self, change)
+    }
+
+    fn setpoints(&self) -> &crate::control::Setpoints {
+        &self.inputs
+    }
+
+    fn setpoints_mut(&mut self) -> &mut crate::control::Setpoints {
+        &mut self.inputs
     }
 }
 
