@@ -107,6 +107,26 @@ pub enum SimError {
 /// run for hours.
 pub const MAX_WORK_PER_STEP: f64 = 1e8;
 
+/// Refuses a step of `h` (s) to `end` (s) that would take `work` internal
+/// steps and samples, more than [`MAX_WORK_PER_STEP`], or that runs on a
+/// clock whose period the time cannot resolve at `end`: what every model of
+/// the workspace checks before it moves.
+#[inline(always)]
+pub fn check_step<'a>(
+    h: f64,
+    end: f64,
+    work: f64,
+    mut clocks: impl Iterator<Item = &'a SampleClock>,
+) -> Result<(), SimError> {
+    if work.is_nan() || work > MAX_WORK_PER_STEP {
+        return Err(SimError::StepTooLong { h, work });
+    }
+    if clocks.any(|c| c.is_unresolved_at(end)) {
+        return Err(SimError::TimeResolution { time: end });
+    }
+    Ok(())
+}
+
 impl fmt::Display for SimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -331,12 +351,7 @@ impl Simulator {
         let clocks = [controlled.then_some(self.controller_clock), self.imu_clock];
         let samples: f64 = clocks.iter().flatten().map(|c| c.count_in(h)).sum();
         let work = h / self.params.max_step + samples;
-        if work.is_nan() || work > MAX_WORK_PER_STEP {
-            return Err(SimError::StepTooLong { h, work });
-        }
-        if clocks.iter().flatten().any(|c| c.is_unresolved_at(end)) {
-            return Err(SimError::TimeResolution { time: end });
-        }
+        check_step(h, end, work, clocks.iter().flatten())?;
         // Some slope != 0.0 exactly when their bits, sign bits shifted out,
         // are not all zero: one branch-free test of the six.
         let slopes = self

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::{CascadedPid, ControlMode, ControlOutput, Gains, Measurement, Setpoints};
 use crate::fmi2::fmu_state::SerializableModel;
 use crate::model::{Allocation, EulerAngles, ParamError, ParamWarning, HEXA_X, ROTOR_COUNT};
-use crate::simulator::{Parameters, SimError, MAX_WORK_PER_STEP};
+use crate::simulator::{check_step, Parameters, SimError};
 use crate::variables::{DefaultExperiment, FmuInfo, Interfaces};
 
 pub use table::MODEL_IDENTIFIER;
@@ -129,13 +129,7 @@ impl Controller {
     /// importer set them for this step; the commands are held in between.
     pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
         let end = time + h;
-        let work = self.clock.count_in(h);
-        if work.is_nan() || work > MAX_WORK_PER_STEP {
-            return Err(SimError::StepTooLong { h, work });
-        }
-        if self.clock.is_unresolved_at(end) {
-            return Err(SimError::TimeResolution { time: end });
-        }
+        check_step(h, end, self.clock.count_in(h), std::iter::once(&self.clock))?;
         while self.clock.next_time() < end - self.clock.tolerance() {
             if self.params.fault_detection {
                 self.pid.set_rotor_health(&self.health);

@@ -25,7 +25,7 @@ mod table;
 use serde::{Deserialize, Serialize};
 
 use crate::fmi2::fmu_state::SerializableModel;
-use crate::simulator::{SampleClock, SimError, MAX_WORK_PER_STEP};
+use crate::simulator::{check_step, SampleClock, SimError};
 use crate::variables::{DefaultExperiment, FmuInfo, Interfaces};
 use dryden::Dryden;
 
@@ -188,13 +188,7 @@ impl WindField {
     /// in (time, time + h], with the altitude the importer set for the step.
     pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
         let end = time + h;
-        let work = self.clock.count_in(h);
-        if work.is_nan() || work > MAX_WORK_PER_STEP {
-            return Err(SimError::StepTooLong { h, work });
-        }
-        if self.clock.is_unresolved_at(end) {
-            return Err(SimError::TimeResolution { time: end });
-        }
+        check_step(h, end, self.clock.count_in(h), std::iter::once(&self.clock))?;
         if self.params.turbulence_w20 != 0.0 {
             let (_, tau) = self.scales();
             while self.clock.is_due(end) {
