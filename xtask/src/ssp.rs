@@ -22,6 +22,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use hexacopter_core::fmus::controller::Controller;
+use hexacopter_core::fmus::hexacopter::ROTOR_COMMANDS;
 use hexacopter_core::fmus::wind::WindField;
 use hexacopter_core::simulator::Simulator;
 use hexacopter_core::variables::{Access, FmuModel};
@@ -55,14 +56,6 @@ enum Value {
 /// The plant state the controller reads.
 const STATE: [&str; 12] = [
     "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "p", "q", "r",
-];
-const COMMANDS: [&str; 6] = [
-    "motor_speed_cmd[1]",
-    "motor_speed_cmd[2]",
-    "motor_speed_cmd[3]",
-    "motor_speed_cmd[4]",
-    "motor_speed_cmd[5]",
-    "motor_speed_cmd[6]",
 ];
 const WIND: [&str; 3] = ["wind_x", "wind_y", "wind_z"];
 const POSITION: [&str; 3] = ["x", "y", "z"];
@@ -121,7 +114,7 @@ fn components(preset: &str, wind: &[(&str, toml::Value)]) -> Result<Vec<Componen
             name: "plant",
             identifier: Simulator::INFO.model_identifier,
             parameters: parameters_of::<Simulator>(&plant_values),
-            inputs: COMMANDS.iter().chain(&WIND).copied().collect(),
+            inputs: ROTOR_COMMANDS.iter().chain(&WIND).copied().collect(),
             outputs: STATE.to_vec(),
         },
         Component {
@@ -129,7 +122,7 @@ fn components(preset: &str, wind: &[(&str, toml::Value)]) -> Result<Vec<Componen
             identifier: Controller::INFO.model_identifier,
             parameters: parameters_of::<Controller>(&controller_values),
             inputs: STATE.to_vec(),
-            outputs: COMMANDS.to_vec(),
+            outputs: ROTOR_COMMANDS.to_vec(),
         },
         Component {
             name: "wind",
@@ -144,7 +137,7 @@ fn components(preset: &str, wind: &[(&str, toml::Value)]) -> Result<Vec<Componen
 /// (start element, start connector, end element, end connector).
 fn connections() -> Vec<(&'static str, &'static str, &'static str, &'static str)> {
     let mut c: Vec<_> = STATE.iter().map(|&s| ("plant", s, "controller", s)).collect();
-    c.extend(COMMANDS.iter().map(|&m| ("controller", m, "plant", m)));
+    c.extend(ROTOR_COMMANDS.iter().map(|&m| ("controller", m, "plant", m)));
     c.extend(WIND.iter().map(|&w| ("wind", w, "plant", w)));
     c.extend(POSITION.iter().map(|&p| ("plant", p, "wind", p)));
     c

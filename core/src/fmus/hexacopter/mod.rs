@@ -10,7 +10,7 @@ use crate::variables::{
     flag, max_output_derivative_order, Capability, DefaultExperiment, FmuInfo, Interfaces,
 };
 
-pub use table::MODEL_IDENTIFIER;
+pub use table::{MODEL_IDENTIFIER, ROTOR_COMMANDS};
 
 /// What the hexacopter FMU says of itself.
 pub const INFO: FmuInfo = FmuInfo {

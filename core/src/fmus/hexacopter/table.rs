@@ -752,7 +752,8 @@ const LINEARIZED_OUTPUTS: [&str; 7] = [
     "torque_yaw",
 ];
 
-const ROTOR_COMMANDS: [&str; ROTOR_COUNT] = [
+/// The names of the six rotor speed commands, rotor 1 first.
+pub const ROTOR_COMMANDS: [&str; ROTOR_COUNT] = [
     "motor_speed_cmd[1]",
     "motor_speed_cmd[2]",
     "motor_speed_cmd[3]",
