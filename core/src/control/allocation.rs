@@ -725,6 +725,24 @@ mod tests {
     use super::*;
     use crate::model::{Airframe, HEXA_X};
 
+    /// The simplex's optimum of `rows` (a box of `m` plus the LP's own
+    /// rows) equals the vertex enumeration's.
+    pub(super) fn assert_simplex_agrees<const D: usize, const R: usize>(
+        rows: &[(SVector<f64, D>, f64); R],
+        m: f64,
+    ) {
+        let tolerance: [f64; R] = std::array::from_fn(|r| {
+            if r < 2 * ROTOR_COUNT {
+                FEASIBILITY_TOLERANCE * m
+            } else {
+                1e-12
+            }
+        });
+        let reference = lp_max_first(rows, &tolerance).expect("x = 0 is feasible");
+        let simplex = simplex_max_first(rows).expect("bounded")[0];
+        assert!((reference - simplex).abs() < 1e-9, "{reference} vs {simplex}");
+    }
+
     /// Largest first coordinate over the bounded polytope `{x : a . x <= b + tol}`
     /// of dimension `D`, by enumerating its vertices (`D` active rows at a time);
     /// `None` if no vertex is feasible. `tolerance[r]` is the slack allowed on row r.
@@ -830,27 +848,9 @@ mod tests {
                 &[(0.0, 1.0), (0.0, 1.0)],
                 m,
             );
-            let tolerance: [f64; 2 * ROTOR_COUNT + 4] = std::array::from_fn(|r| {
-                if r < 2 * ROTOR_COUNT {
-                    FEASIBILITY_TOLERANCE * m
-                } else {
-                    1e-12
-                }
-            });
-            let reference = lp_max_first(&rows, &tolerance).expect("x = 0 is feasible");
-            let simplex = simplex_max_first(&rows).expect("bounded")[0];
-            assert!((reference - simplex).abs() < 1e-9, "{reference} vs {simplex}");
+            assert_simplex_agrees(&rows, m);
             let rows = box_rows::<3, { 2 * ROTOR_COUNT + 2 }>(&base, [&yaw, &n0, &n1], &[(0.0, 1.0)], m);
-            let tolerance: [f64; 2 * ROTOR_COUNT + 2] = std::array::from_fn(|r| {
-                if r < 2 * ROTOR_COUNT {
-                    FEASIBILITY_TOLERANCE * m
-                } else {
-                    1e-12
-                }
-            });
-            let reference = lp_max_first(&rows, &tolerance).expect("x = 0 is feasible");
-            let simplex = simplex_max_first(&rows).expect("bounded")[0];
-            assert!((reference - simplex).abs() < 1e-9, "{reference} vs {simplex}");
+            assert_simplex_agrees(&rows, m);
         }
     }
 }
