@@ -173,7 +173,7 @@ pub unsafe fn set_fmu_state<M: SerializableModel>(inst: &mut Instance<M>, state:
     inst.logger.log_in(
         Category::Events,
         Status::OK,
-        &format!("{}: state restored", inst.version.function("SetFMUState")),
+        &format!("{}: state restored", inst.version().function("SetFMUState")),
     );
     Ok(status)
 }

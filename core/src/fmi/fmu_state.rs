@@ -152,9 +152,6 @@ impl<M: SerializableModel> Instance<M> {
             state,
             interface,
             logger: _,
-            // Like the logger, the version belongs to the instance: the states
-            // and the model are the same in both.
-            version: _,
             start_time,
             stop_time,
             parameters_changed,
@@ -232,7 +229,7 @@ impl<M: SerializableModel> Instance<M> {
                 "size = {} is smaller than the {} bytes of the serialized FMU state (see {})",
                 bytes.len(),
                 encoded.len(),
-                self.version.function("SerializedFMUStateSize")
+                self.version().function("SerializedFMUStateSize")
             )));
         };
         target.copy_from_slice(&encoded);

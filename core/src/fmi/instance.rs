@@ -43,10 +43,9 @@ pub struct Instance<M: FmuModel> {
     pub state: State,
     /// The interface kind.
     pub interface: Interface,
-    /// The logger.
+    /// The logger (whose callback says the FMI version the instance was
+    /// created through).
     pub logger: Logger,
-    /// The FMI version the instance was created through (its logger's).
-    pub version: Version,
     pub(crate) start_time: f64,
     pub(crate) stop_time: Option<f64>,
     /// A parameter changed since the model was last initialized.
@@ -66,12 +65,17 @@ impl<M: FmuModel> Instance<M> {
             table,
             state: State::Instantiated,
             interface,
-            version: logger.version(),
             logger,
             start_time: 0.0,
             stop_time: None,
             parameters_changed: true,
         }
+    }
+
+    /// The FMI version the instance was created through: its logger's.
+    #[inline]
+    pub fn version(&self) -> Version {
+        self.logger.version()
     }
 
     /// Checks that `call` is legal in the current state.
@@ -87,7 +91,7 @@ impl<M: FmuModel> Instance<M> {
         } else {
             Err(error(format!(
                 "not allowed in state {}",
-                self.version.state_name(self.state)
+                self.version().state_name(self.state)
             )))
         }
     }
@@ -133,7 +137,7 @@ impl<M: FmuModel> Instance<M> {
             Interface::CoSimulation => State::StepComplete,
             Interface::ModelExchange => State::EventMode,
         };
-        let call = self.version.function("ExitInitializationMode");
+        let call = self.version().function("ExitInitializationMode");
         for notice in &notices {
             let message = format!("{call}: {}", notice.message);
             if notice.warning {
@@ -170,7 +174,7 @@ impl<M: FmuModel> Instance<M> {
     /// blocks of their own: `variables::value_reference`).
     #[inline]
     fn index(&self, base: BaseType, vr: u32) -> Option<usize> {
-        let vr = match self.version {
+        let vr = match self.version() {
             Version::Fmi2 => vr,
             Version::Fmi3 => fmi2_value_reference(base, vr)?,
         };
@@ -187,7 +191,7 @@ impl<M: FmuModel> Instance<M> {
             .ok_or_else(|| {
                 error(format!(
                     "unknown {} value reference {vr}",
-                    self.version.type_name(base)
+                    self.version().type_name(base)
                 ))
             })
     }
@@ -233,7 +237,7 @@ impl<M: FmuModel> Instance<M> {
             (Causality::Parameter, _) if v.variability == Variability::Tunable => None,
             (Causality::Parameter, state) => Some(format!(
                 "a fixed parameter, which cannot change in state {}",
-                self.version.state_name(state)
+                self.version().state_name(state)
             )),
         };
         match why {

@@ -88,6 +88,7 @@ impl Logger {
     }
 
     /// The FMI version whose callback this logger calls.
+    #[inline]
     pub fn version(&self) -> Version {
         match self.sink {
             Sink::Fmi2 { .. } => Version::Fmi2,
