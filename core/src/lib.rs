@@ -6,6 +6,8 @@
 //! [`export_fmi2!`] and [`export_fmi3!`] and its model type.
 //!
 //! Layers, each using only the ones before it in this list:
+//! - [`math`]: the elementary functions (sin, atan2, exp, ...), the same
+//!   bits on every platform.
 //! - [`model`]: the physics (airframe, rotors and allocation, the vehicle's
 //!   ODE with the effects beyond the paper, rigid body, ground, RK4, IMU,
 //!   Euler angles, exact Jacobians); no controller, no FMI.
@@ -41,6 +43,7 @@ pub mod fmi2;
 #[allow(unsafe_code)]
 pub mod fmi3;
 pub mod fmus;
+pub mod math;
 pub mod model;
 pub mod simulator;
 pub mod variables;

@@ -27,6 +27,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::pid::{Pid, PidGains};
+use crate::math;
 
 /// Vertical velocity set point and acceleration command of one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -54,7 +55,7 @@ impl ThrustModel {
     /// `T = m (g + a) / (cos roll cos pitch)` (N), with the floor and the
     /// beyond-the-floor blend toward `T_max / 2` of the module docs; in `[0, T_max]`.
     pub fn thrust(&self, accel_cmd: f64, roll: f64, pitch: f64) -> f64 {
-        self.thrust_of_cosines(accel_cmd, roll.cos(), pitch.cos())
+        self.thrust_of_cosines(accel_cmd, math::cos(roll), math::cos(pitch))
     }
 
     /// [`Self::thrust`] from cos(roll) and cos(pitch).

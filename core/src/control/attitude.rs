@@ -39,6 +39,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::pid::{Pid, PidGains};
+use crate::math;
 use crate::model::euler::wrap_angle;
 use crate::model::EulerAngles;
 
@@ -61,8 +62,8 @@ impl Tilt {
     /// The sines and cosines of `angles`' roll and pitch.
     pub fn of(angles: &EulerAngles) -> Self {
         Self {
-            roll: angles.roll.sin_cos(),
-            pitch: angles.pitch.sin_cos(),
+            roll: math::sin_cos(angles.roll),
+            pitch: math::sin_cos(angles.pitch),
         }
     }
 }

@@ -11,6 +11,7 @@ use super::altitude::{AltitudeController, ThrustModel};
 use super::attitude::{AttitudeController, Tilt};
 use super::horizontal::{limit_tilt, HorizontalController};
 use super::pid::PidGains;
+use crate::math;
 use crate::model::{Airframe, Allocation, EulerAngles, RigidBodyState, Wrench, HEXA_X, ROTOR_COUNT};
 
 /// What the controller takes as its set points (the FMU parameter `control_mode`).
@@ -440,7 +441,7 @@ impl CascadedPid {
             mass: self.mass,
             g: self.g,
             thrust_max: self.allocator.thrust_max(),
-            tilt_cos_min: self.limits.tilt_compensation_max.cos().max(0.0),
+            tilt_cos_min: math::cos(self.limits.tilt_compensation_max).max(0.0),
         };
         let tilt = Tilt::of(&m.euler);
         let wrench = Wrench {

@@ -34,12 +34,13 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
 use super::pid::{Pid, PidGains};
+use crate::math;
 
 /// Scales `(roll, pitch)` (rad) down so that `hypot(roll, pitch) <= tilt_max`;
 /// this also bounds the tilt of the thrust axis, `acos(cos roll cos pitch)`.
 pub fn limit_tilt(roll: f64, pitch: f64, tilt_max: f64) -> (f64, f64) {
     let tilt_max = tilt_max.max(0.0);
-    let norm = roll.hypot(pitch);
+    let norm = math::hypot(roll, pitch);
     if norm > tilt_max {
         let scale = tilt_max / norm;
         (roll * scale, pitch * scale)
@@ -151,7 +152,7 @@ impl HorizontalController {
         // (35), derivative on the differenced measured velocity (see module docs).
         let ux = self.vx.update_differencing(velocity_ref.x, velocity.x, dt);
         let uy = self.vy.update_differencing(velocity_ref.y, velocity.y, dt);
-        let (sin_yaw, cos_yaw) = yaw.sin_cos();
+        let (sin_yaw, cos_yaw) = math::sin_cos(yaw);
         let forward = cos_yaw * ux + sin_yaw * uy;
         let left = -sin_yaw * ux + cos_yaw * uy;
         let (roll_ref, pitch_ref) = limit_tilt(-left, forward, self.tilt_max);

@@ -9,6 +9,8 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use nalgebra::{convert, convert_unchecked, ComplexField, Quaternion, RealField};
 use serde::{Deserialize, Serialize};
 
+use crate::math::{self, InverseTrig};
+
 /// Roll, pitch, yaw (rad) with R = Rz(yaw) Ry(pitch) Rx(roll) = Q(q) (eq. 3),
 /// in scalar `T` (`f64` unless differentiating).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -38,7 +40,7 @@ impl Default for EulerAngles {
 /// the angle is attributed to yaw alone (roll = 0).
 const GIMBAL_LOCK: f64 = 1.0 - 1e-12;
 
-impl<T: RealField + Copy> EulerAngles<T> {
+impl<T: InverseTrig> EulerAngles<T> {
     /// Angles of a unit quaternion (scalar first). At pitch = +-90 deg, where
     /// only yaw - roll (or yaw + roll) is defined, roll is 0 and yaw takes it all.
     ///
@@ -62,7 +64,7 @@ impl<T: RealField + Copy> EulerAngles<T> {
         }
         Self {
             roll: atan2(two * (q0 * q1 + q2 * q3), one - two * (q1 * q1 + q2 * q2)),
-            pitch: sin_pitch.asin(),
+            pitch: sin_pitch.asin_of(),
             yaw: atan2(two * (q0 * q3 + q1 * q2), one - two * (q2 * q2 + q3 * q3)),
         }
     }
@@ -71,9 +73,9 @@ impl<T: RealField + Copy> EulerAngles<T> {
 impl EulerAngles {
     /// The unit quaternion of these angles, qz(yaw) qy(pitch) qx(roll).
     pub fn to_quaternion(&self) -> Quaternion<f64> {
-        let (sr, cr) = (0.5 * self.roll).sin_cos();
-        let (sp, cp) = (0.5 * self.pitch).sin_cos();
-        let (sy, cy) = (0.5 * self.yaw).sin_cos();
+        let (sr, cr) = math::sin_cos(0.5 * self.roll);
+        let (sp, cp) = math::sin_cos(0.5 * self.pitch);
+        let (sy, cy) = math::sin_cos(0.5 * self.yaw);
         Quaternion::new(
             cr * cp * cy + sr * sp * sy,
             sr * cp * cy - cr * sp * sy,
@@ -128,12 +130,12 @@ fn with_tangent_of<T: RealField + Copy>(value: T, tangent: T) -> T {
 /// ill-conditioned near it. Where |y| > |x| the same angle is
 /// +-pi/2 - atan(x / y), whose tangent is well-conditioned; the value is still
 /// `y.atan2(x)`, so f64 results are unchanged.
-fn atan2<T: RealField + Copy>(y: T, x: T) -> T {
-    let angle = y.atan2(x);
+fn atan2<T: InverseTrig>(y: T, x: T) -> T {
+    let angle = T::atan2_of(y, x);
     if ComplexField::abs(x) >= ComplexField::abs(y) {
         return angle;
     }
-    with_tangent_of(angle, -(x / y).atan())
+    with_tangent_of(angle, -(x / y).atan_of())
 }
 
 /// [`wrap_angle`] for any scalar: wrapping only adds a multiple of 2 pi, so the

@@ -38,6 +38,7 @@ use super::params::Airframe;
 use super::rigid_body::{self, Loads, MassProperties, RigidBodyState, STATE_COUNT};
 use super::rotors::{Allocation, ROTOR_COUNT};
 use super::vehicle::{Surroundings, VehicleState, VEHICLE_STATE_COUNT};
+use crate::math::InverseTrig;
 
 /// Number of inputs of the vehicle's linearization: six rotor commands, wind
 /// (3), external force (3), external torque (3), six rotor healths.
@@ -109,7 +110,7 @@ impl FreeFlight {
 
     /// The outputs `y(x, w)` = (roll, pitch, yaw, T, tau_roll, tau_pitch,
     /// tau_yaw) in any scalar.
-    pub fn outputs<T: RealField + Copy>(
+    pub fn outputs<T: InverseTrig>(
         &self,
         state: &RigidBodyState<T>,
         w: &[T; ROTOR_COUNT],

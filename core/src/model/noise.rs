@@ -8,6 +8,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::math;
+
 /// The generator's whole state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct GaussianNoise {
@@ -53,8 +55,8 @@ impl GaussianNoise {
 
     /// Two independent standard normal deviates (Box-Muller).
     pub fn normal_pair(&mut self) -> (f64, f64) {
-        let radius = (-2.0 * self.uniform().ln()).sqrt();
-        let (sin, cos) = (std::f64::consts::TAU * self.uniform()).sin_cos();
+        let radius = (-2.0 * math::ln(self.uniform())).sqrt();
+        let (sin, cos) = math::sin_cos(std::f64::consts::TAU * self.uniform());
         (radius * cos, radius * sin)
     }
 

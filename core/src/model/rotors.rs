@@ -4,6 +4,8 @@
 use nalgebra::{convert, RealField, SMatrix, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::math;
+
 /// Number of rotors of a hexacopter.
 pub const ROTOR_COUNT: usize = 6;
 
@@ -74,7 +76,7 @@ impl Allocation {
         let mut matrix = SMatrix::<f64, 4, ROTOR_COUNT>::zeros();
         let mut spins = SVector::<f64, ROTOR_COUNT>::zeros();
         for (i, rotor) in rotors.iter().enumerate() {
-            let (sin_a, cos_a) = rotor.azimuth_deg.to_radians().sin_cos();
+            let (sin_a, cos_a) = math::sin_cos(rotor.azimuth_deg.to_radians());
             matrix[(0, i)] = c_t;
             matrix[(1, i)] = c_t * arm_length * sin_a;
             matrix[(2, i)] = -c_t * arm_length * cos_a;

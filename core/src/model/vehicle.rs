@@ -27,6 +27,7 @@ use super::integrator::OdeState;
 use super::params::{Airframe, MotorLag};
 use super::rigid_body::{self, rotation_matrix, Loads, MassProperties, RigidBodyState};
 use super::rotors::{Allocation, Rotor, ROTOR_COUNT};
+use crate::math;
 
 /// Number of scalar states of the vehicle: 13 rigid-body states and six rotor speeds.
 pub const VEHICLE_STATE_COUNT: usize = 13 + ROTOR_COUNT;
@@ -157,7 +158,7 @@ impl Vehicle {
     /// The vehicle of `airframe` with the rotor layout `rotors`.
     pub fn new(airframe: &Airframe, rotors: &[Rotor; ROTOR_COUNT]) -> Self {
         let hubs = SMatrix::<f64, 3, ROTOR_COUNT>::from_fn(|row, i| {
-            let (sin_a, cos_a) = rotors[i].azimuth_deg.to_radians().sin_cos();
+            let (sin_a, cos_a) = math::sin_cos(rotors[i].azimuth_deg.to_radians());
             airframe.arm_length * [cos_a, sin_a, 0.0][row]
         });
         Self {

@@ -17,6 +17,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::math;
 use crate::model::noise::GaussianNoise;
 
 const FEET: f64 = 0.3048;
@@ -28,8 +29,8 @@ pub fn scales(altitude: f64, w20: f64) -> ([f64; 3], [f64; 3]) {
     let h = (altitude / FEET).clamp(10.0, 1000.0);
     let base = 0.177 + 0.000823 * h;
     let sigma_w = 0.1 * w20;
-    let sigma_uv = sigma_w / base.powf(0.4);
-    let l_uv = h / base.powf(1.2) * FEET;
+    let sigma_uv = sigma_w / math::powf(base, 0.4);
+    let l_uv = h / math::powf(base, 1.2) * FEET;
     ([sigma_uv, sigma_uv, sigma_w], [l_uv, l_uv, h * FEET])
 }
 
@@ -49,12 +50,12 @@ pub struct Dryden {
 /// the noise covariance.
 fn second_order(tau: f64, dt: f64) -> ([[f64; 2]; 2], [f64; 3]) {
     let a = dt / tau;
-    let e = (-a).exp();
+    let e = math::exp(-a);
     let phi = [[e, 0.0], [a * e, e]];
     let r = 2.0 / tau;
     let rd = r * dt;
-    let e2 = (-rd).exp();
-    let i0 = -(-rd).exp_m1() / r;
+    let e2 = math::exp(-rd);
+    let i0 = -math::exp_m1(-rd) / r;
     let i1 = (1.0 - e2 * (1.0 + rd)) / (r * r);
     let i2 = (2.0 - e2 * (rd * rd + 2.0 * rd + 2.0)) / (r * r * r);
     let (q11, q12, q22) = (i0 / tau.powi(2), i1 / tau.powi(3), i2 / tau.powi(4));
@@ -95,7 +96,7 @@ impl Dryden {
 
     /// One sample period `dt` (s) later, with time constants `tau` (s).
     pub fn step(&mut self, tau: [f64; 3], dt: f64) {
-        let e = (-dt / tau[0]).exp();
+        let e = math::exp(-dt / tau[0]);
         let (n0, n1) = self.noise.normal_pair();
         let (n2, n3) = self.noise.normal_pair();
         let (n4, _) = self.noise.normal_pair();

@@ -25,6 +25,7 @@ mod table;
 use serde::{Deserialize, Serialize};
 
 use crate::fmi2::fmu_state::SerializableModel;
+use crate::math;
 use crate::simulator::{check_step, SampleClock, SimError};
 use crate::variables::{DefaultExperiment, FmuInfo, Interfaces};
 use dryden::Dryden;
@@ -118,7 +119,7 @@ impl Default for WindField {
 
 /// Unit vector toward which a wind from `direction` (rad) blows.
 fn blowing(direction: f64) -> [f64; 2] {
-    let (sin, cos) = direction.sin_cos();
+    let (sin, cos) = math::sin_cos(direction);
     [-cos, -sin]
 }
 
@@ -211,7 +212,7 @@ impl WindField {
         let p = &self.params;
         let phase = (t - p.gust_start) / p.gust_duration;
         if (0.0..=1.0).contains(&phase) {
-            0.5 * p.gust_amplitude * (1.0 - (2.0 * std::f64::consts::PI * phase).cos())
+            0.5 * p.gust_amplitude * (1.0 - math::cos(2.0 * std::f64::consts::PI * phase))
         } else {
             0.0
         }
