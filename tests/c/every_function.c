@@ -12,8 +12,17 @@
        that allocate a message (NULL arrays, bad references, bad bytes).
    Built against the official FMI 2.0 headers; meant to run under valgrind.
    Usage: every_function <library.so> <guid> [cycles] [steps]
+                         [cs-only <output vr> <input vr> <input value>]
+   Without "cs-only" the library is the hexacopter's (its value references
+   below). With it, the FMU is one of Co-Simulation only (controller, wind):
+   the run uses the given Real output and input, expects Model Exchange to
+   be refused at instantiation (NULL, with a message naming fmi2Instantiate),
+   and what such an FMU does not provide to be refused with fmi2Error: input
+   and output derivatives, the directional derivative, the Model Exchange
+   functions on its Co-Simulation instance.
    Prints one line per function of (b) as "<function> <status>" and a summary;
-   exits 0 only if every status was the expected one. */
+   exits 0 only if every status was the expected one, and every fmi2Error
+   that was expected logged a new error message beginning "<function>: ". */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime */
 #include <dlfcn.h>
 #include <math.h>
@@ -79,21 +88,39 @@ static int failures = 0;
 static int checked = 0;
 
 /* Prints "<what> <status>" and counts a failure unless status is in `allowed`
-   (a bit mask of fmi2Status values). */
-static void expect(const char *what, fmi2Status status, unsigned allowed) {
+   (a bit mask of fmi2Status values). An allowed fmi2Error must have logged a
+   new error message that begins with "<what>: " (errors_before: the count of
+   error messages before the call; -1: not checked). */
+static void expect_logged(const char *what, fmi2Status status, unsigned allowed, int errors_before) {
   checked++;
   printf("%s %d\n", what, (int)status);
-  if (!((1u << status) & allowed)) {
+  if (status < fmi2OK || status > fmi2Pending || !((1u << status) & allowed)) {
     failures++;
     fprintf(stderr, "UNEXPECTED: %s returned %d (last message: %s)\n", what, (int)status, last_message);
+  } else if (status == fmi2Error && errors_before >= 0) {
+    size_t n = strlen(what);
+    if (messages[fmi2Error] == errors_before || strncmp(last_message, what, n) != 0 || last_message[n] != ':') {
+      failures++;
+      fprintf(stderr, "UNEXPECTED: %s returned fmi2Error without its message (last message: %s)\n", what,
+              last_message);
+    }
   }
+}
+
+static void expect(const char *what, fmi2Status status, unsigned allowed) {
+  expect_logged(what, status, allowed, -1);
 }
 
 #define OK (1u << fmi2OK)
 #define WARN (1u << fmi2Warning)
 #define DISCARD (1u << fmi2Discard)
 #define ERR (1u << fmi2Error)
-#define CALL(name, args, allowed) expect("fmi2" #name, F.name args, (allowed))
+#define CALL(name, args, allowed)                                       \
+  do {                                                                  \
+    int errors_before_ = messages[fmi2Error];                           \
+    fmi2Status status_ = F.name args;                                   \
+    expect_logged("fmi2" #name, status_, (allowed), errors_before_);    \
+  } while (0)
 #define TRUE_OR_FAIL(what, cond) expect(what, (cond) ? fmi2OK : fmi2Error, OK)
 
 /* Value references (docs/interface.md; checked against modelDescription.xml by the pytest). */
@@ -102,6 +129,14 @@ static const fmi2ValueReference VR_CMD[6] = {100, 101, 102, 103, 104, 105};
 static const fmi2ValueReference VR_Z_REF = 111, VR_CONTROL_MODE = 0, VR_GROUND = 0;
 #define NX 19
 #define NZ 1
+
+/* What the run is about: the hexacopter (full) or a Co-Simulation-only FMU
+   with one Real output and one Real input. */
+static struct {
+  int full;
+  fmi2ValueReference out, in;
+  double in_value;
+} P;
 
 static fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
 
@@ -126,7 +161,7 @@ static int cycles_run(const char *guid, int cycles, int steps) {
     if (F.SetupExperiment(c, fmi2False, 0, 0, fmi2True, 1.0) != fmi2OK) return 3;
     if (F.EnterInitializationMode(c) != fmi2OK) return 3;
     if (F.ExitInitializationMode(c) > fmi2Warning) return 3;
-    if (F.SetReal(c, VR_CMD, 6, w) != fmi2OK) return 3;
+    if ((P.full ? F.SetReal(c, VR_CMD, 6, w) : F.SetReal(c, &P.in, 1, &P.in_value)) != fmi2OK) return 3;
     for (int k = 0; k < steps; k++)
       if (F.DoStep(c, k * 1e-3, 1e-3, fmi2True) != fmi2OK) return 3;
     if (F.Terminate(c) != fmi2OK) return 3;
@@ -149,18 +184,30 @@ static void co_simulation(const char *guid) {
   CALL(SetDebugLogging, (c, fmi2True, 2, categories), OK);
   CALL(SetupExperiment, (c, fmi2True, 1e-6, 0.0, fmi2True, 10.0), OK);
   double z0 = 1.0;
-  CALL(SetReal, (c, &VR_Z0, 1, &z0), OK);
+  if (P.full) CALL(SetReal, (c, &VR_Z0, 1, &z0), OK);
   CALL(EnterInitializationMode, (c), OK);
   fmi2Integer mode = 0;
-  CALL(SetInteger, (c, &VR_CONTROL_MODE, 1, &mode), OK);
   fmi2Boolean ground = fmi2True;
-  CALL(SetBoolean, (c, &VR_GROUND, 1, &ground), OK);
+  if (P.full) {
+    CALL(SetInteger, (c, &VR_CONTROL_MODE, 1, &mode), OK);
+    CALL(SetBoolean, (c, &VR_GROUND, 1, &ground), OK);
+  } else {
+    /* No references: nothing to do. */
+    CALL(SetInteger, (c, NULL, 0, NULL), OK);
+    CALL(SetBoolean, (c, NULL, 0, NULL), OK);
+  }
   CALL(ExitInitializationMode, (c), OK | WARN);
-  double w[6] = {290, 291, 292, 293, 294, 295};
-  CALL(SetReal, (c, VR_CMD, 6, w), OK);
   fmi2Integer order[6] = {1, 1, 1, 1, 1, 1};
   double slope[6] = {5, 5, 5, 5, 5, 5};
-  CALL(SetRealInputDerivatives, (c, VR_CMD, 6, order, slope), OK);
+  if (P.full) {
+    double w[6] = {290, 291, 292, 293, 294, 295};
+    CALL(SetReal, (c, VR_CMD, 6, w), OK);
+    CALL(SetRealInputDerivatives, (c, VR_CMD, 6, order, slope), OK);
+  } else {
+    CALL(SetReal, (c, &P.in, 1, &P.in_value), OK);
+    /* canInterpolateInputs="false": input derivatives are not provided. */
+    CALL(SetRealInputDerivatives, (c, &P.in, 1, order, slope), ERR);
+  }
   double t = 0;
   step(c, &t, 10);
 
@@ -168,14 +215,15 @@ static void co_simulation(const char *guid) {
   fmi2FMUstate s = NULL;
   CALL(GetFMUstate, (c, &s), OK);
   TRUE_OR_FAIL("fmi2GetFMUstate wrote a state", s != NULL);
-  double t_saved = t, z_saved = get_real(c, VR_Z);
+  double t_saved = t, z_saved = get_real(c, P.out);
   step(c, &t, 20);
-  double z_a = get_real(c, VR_Z);
+  double z_a = get_real(c, P.out);
   CALL(SetFMUstate, (c, s), OK);
-  TRUE_OR_FAIL("restored z", get_real(c, VR_Z) == z_saved);
+  TRUE_OR_FAIL(P.full ? "restored z" : "restored output", get_real(c, P.out) == z_saved);
   t = t_saved;
   step(c, &t, 20);
-  TRUE_OR_FAIL("repeated continuation is bit-identical", get_real(c, VR_Z) == z_a && z_a != z_saved);
+  /* The hexacopter moves; a Co-Simulation-only FMU's output may hold still. */
+  TRUE_OR_FAIL("repeated continuation is bit-identical", get_real(c, P.out) == z_a && (!P.full || z_a != z_saved));
   /* In place: the same pointer comes back. */
   fmi2FMUstate same = s;
   CALL(GetFMUstate, (c, &same), OK);
@@ -196,7 +244,7 @@ static void co_simulation(const char *guid) {
   double t2 = t;
   step(fresh, &t2, 5);
   step(c, &t, 5);
-  TRUE_OR_FAIL("deserialized continuation is bit-identical", get_real(fresh, VR_Z) == get_real(c, VR_Z));
+  TRUE_OR_FAIL("deserialized continuation is bit-identical", get_real(fresh, P.out) == get_real(c, P.out));
   /* Bad bytes: refused with a message, *FMUstate untouched. */
   fmi2FMUstate untouched = NULL;
   bytes[size / 2] ^= 0x10;
@@ -214,12 +262,19 @@ static void co_simulation(const char *guid) {
   /* The remaining Co-Simulation and common functions. */
   fmi2ValueReference refs[3] = {VR_Z, VR_VZ, VR_Z};
   double out[3];
-  CALL(GetRealOutputDerivatives, (c, refs, 3, order, out), OK);
-  TRUE_OR_FAIL("dz/dt is vz", out[0] == get_real(c, VR_VZ));
   fmi2Integer ints[1];
   fmi2Boolean bools[1];
-  CALL(GetInteger, (c, &VR_CONTROL_MODE, 1, ints), OK);
-  CALL(GetBoolean, (c, &VR_GROUND, 1, bools), OK);
+  if (P.full) {
+    CALL(GetRealOutputDerivatives, (c, refs, 3, order, out), OK);
+    TRUE_OR_FAIL("dz/dt is vz", out[0] == get_real(c, VR_VZ));
+    CALL(GetInteger, (c, &VR_CONTROL_MODE, 1, ints), OK);
+    CALL(GetBoolean, (c, &VR_GROUND, 1, bools), OK);
+  } else {
+    /* maxOutputDerivativeOrder="0": output derivatives are not provided. */
+    CALL(GetRealOutputDerivatives, (c, &P.out, 1, order, out), ERR);
+    CALL(GetInteger, (c, NULL, 0, ints), OK);
+    CALL(GetBoolean, (c, NULL, 0, bools), OK);
+  }
   fmi2String strings[1];
   CALL(GetString, (c, NULL, 0, strings), OK);
   CALL(SetString, (c, NULL, 0, NULL), OK);
@@ -237,14 +292,15 @@ static void co_simulation(const char *guid) {
   CALL(CancelStep, (c), ERR);
   fmi2ValueReference unknown[1] = {VR_DER_VZ}, known[1] = {VR_CMD[0]};
   double seed[1] = {1.0}, sensitivity[1];
-  CALL(GetDirectionalDerivative, (c, unknown, 1, known, 1, seed, sensitivity), OK | ERR);
+  if (P.full) CALL(GetDirectionalDerivative, (c, unknown, 1, known, 1, seed, sensitivity), OK | ERR);
+  else CALL(GetDirectionalDerivative, (c, &P.out, 1, &P.in, 1, seed, sensitivity), ERR); /* not provided */
 
   /* Error paths that format and log a message. */
   fmi2ValueReference bad = 99999;
   double nan = NAN;
   CALL(GetReal, (c, &bad, 1, out), ERR);
-  CALL(SetReal, (c, VR_CMD, 1, &nan), ERR);
-  CALL(SetReal, (c, &VR_MASS, 1, &z0), ERR); /* fixed parameter after initialization */
+  CALL(SetReal, (c, &P.in, 1, &nan), ERR);
+  if (P.full) CALL(SetReal, (c, &VR_MASS, 1, &z0), ERR); /* fixed parameter after initialization */
   CALL(GetReal, (c, NULL, 3, out), ERR);
   CALL(DoStep, (c, t + 1.0, 0.01, fmi2True), ERR);
   CALL(DoStep, (c, t, -0.01, fmi2True), ERR);
@@ -253,6 +309,22 @@ static void co_simulation(const char *guid) {
   CALL(SetDebugLogging, (c, fmi2True, 1, unknown_category), ERR);
   TRUE_OR_FAIL("fmi2Instantiate refuses a wrong GUID",
                F.Instantiate("x", fmi2CoSimulation, "{wrong}", "", &callbacks, fmi2False, fmi2False) == NULL);
+  if (!P.full) {
+    /* The Model Exchange functions, on a Co-Simulation instance (the
+       hexacopter's run calls them on its Model Exchange instance). */
+    fmi2EventInfo info;
+    fmi2Boolean enter, terminate;
+    double x[NX] = {0};
+    CALL(NewDiscreteStates, (c, &info), ERR);
+    CALL(EnterContinuousTimeMode, (c), ERR);
+    CALL(CompletedIntegratorStep, (c, fmi2True, &enter, &terminate), ERR);
+    CALL(SetTime, (c, t), ERR);
+    CALL(SetContinuousStates, (c, x, NX), ERR);
+    CALL(GetDerivatives, (c, x, NX), ERR);
+    CALL(GetEventIndicators, (c, x, NZ), ERR);
+    CALL(GetContinuousStates, (c, x, NX), ERR);
+    CALL(GetNominalsOfContinuousStates, (c, x, NX), ERR);
+  }
 
   CALL(FreeFMUstate, (c, &s), OK);
   CALL(Terminate, (c), OK);
@@ -270,6 +342,25 @@ static void event_iteration(fmi2Component c, fmi2EventInfo *info) {
 }
 
 static void model_exchange(const char *guid) {
+  if (!P.full) {
+    /* A Co-Simulation-only FMU refuses Model Exchange: NULL, and an error
+       message naming fmi2Instantiate. */
+    int before = messages[fmi2Error];
+    fmi2Component c = F.Instantiate("me", fmi2ModelExchange, guid, "", &callbacks, fmi2False, fmi2False);
+    const char *what = "fmi2Instantiate";
+    size_t n = strlen(what);
+    int ok = c == NULL && messages[fmi2Error] > before && strncmp(last_message, what, n) == 0 &&
+             last_message[n] == ':';
+    checked++;
+    printf("%s (fmi2ModelExchange) refused %d\n", what, ok ? 0 : 1);
+    if (!ok) {
+      failures++;
+      fprintf(stderr, "UNEXPECTED: %s (fmi2ModelExchange) was not refused with a message (last message: %s)\n",
+              what, last_message);
+    }
+    if (c) F.FreeInstance(c);
+    return;
+  }
   fmi2Component c = F.Instantiate("me", fmi2ModelExchange, guid, "", &callbacks, fmi2False, fmi2True);
   if (!c) { fprintf(stderr, "fmi2Instantiate(me) failed\n"); exit(4); }
   double x_nominal[NX];
@@ -361,9 +452,24 @@ static void model_exchange(const char *guid) {
 }
 
 int main(int argc, char **argv) {
-  if (argc < 3) { fprintf(stderr, "usage: every_function <library.so> <guid> [cycles] [steps]\n"); return 1; }
+  if (argc < 3) {
+    fprintf(stderr, "usage: every_function <library.so> <guid> [cycles] [steps] "
+                    "[cs-only <output vr> <input vr> <input value>]\n");
+    return 1;
+  }
   int cycles = argc > 3 ? atoi(argv[3]) : 10000;
   int steps = argc > 4 ? atoi(argv[4]) : 3;
+  P.full = 1;
+  P.out = VR_Z;
+  P.in = VR_CMD[0];
+  P.in_value = 300;
+  if (argc > 5) {
+    if (argc != 9 || strcmp(argv[5], "cs-only") != 0) { fprintf(stderr, "bad arguments\n"); return 1; }
+    P.full = 0;
+    P.out = (fmi2ValueReference)strtoul(argv[6], NULL, 10);
+    P.in = (fmi2ValueReference)strtoul(argv[7], NULL, 10);
+    P.in_value = strtod(argv[8], NULL);
+  }
   void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
   if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 2; }
   int found = load(lib);

@@ -3,31 +3,9 @@
    many cycles as argv[3] says), debug logging on in the first. Every call must
    return fmi2OK. Built against the official FMI 2.0 headers.
    Usage: harness <library.so> <guid> [cycles] */
-#include <dlfcn.h>
-#include <stdarg.h>
-#include <stdio.h>
 #include <stdlib.h>
 
-#include "fmi2Functions.h"
-
-static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
-                   fmi2String category, fmi2String message, ...) {
-  (void)env;
-  va_list args;
-  va_start(args, message);
-  fprintf(stderr, "[%s|%d|%s] ", name, status, category);
-  vfprintf(stderr, message, args);
-  fputc('\n', stderr);
-  va_end(args);
-}
-
-#define LOAD(name)                                                       \
-  name##TYPE *name = (name##TYPE *)dlsym(lib, #name);                    \
-  if (!name) { fprintf(stderr, "missing %s\n", #name); return 2; }
-
-#define CHECK(call)                                                      \
-  do { fmi2Status s_ = (call);                                           \
-       if (s_ != fmi2OK) { fprintf(stderr, "%s -> %d\n", #call, s_); return 3; } } while (0)
+#include "fmi2_program.h"
 
 int main(int argc, char **argv) {
   if (argc < 3) return 1;

@@ -4,8 +4,11 @@ of its version: they dlopen the FMU's binary, find every function of the
 version (44, 75), run 10,000 instantiate / initialize / step / free cycles
 and call every function at least once (FMU state, Co-Simulation, Model
 Exchange, derivatives, refused functions, error paths), natively and under
-valgrind's memcheck with leak checking. The FMI 3.0 importer also runs the
-controller's and the wind's libraries, which offer Co-Simulation only."""
+valgrind's memcheck with leak checking. Both importers also run the
+controller's and the wind's libraries, which offer Co-Simulation only: Model
+Exchange and what such an FMU does not provide are expected to be refused.
+Each importer loads its own version's archive: its binary and its GUID
+(FMI 3.0: instantiation token)."""
 
 import os
 import pathlib
@@ -25,7 +28,8 @@ CYCLES = 10_000
 # Steps per cycle: few, so that 10,000 cycles stay well inside the time budget
 # under valgrind (about 2.8 ms a cycle there, 28 s in all; 0.07 ms natively;
 # the FMI 3.0 importer on the hexacopter about 21 s, on the controller 11 s,
-# on the wind 2 s).
+# on the wind 2 s; the FMI 2.0 importer on these two about as long as the
+# FMI 3.0 one).
 STEPS = 3
 
 # The hexacopter's value references each C program uses, by name.
@@ -41,13 +45,35 @@ C_REFERENCES = {
              "Cd_z": 226, "rotor_drag_coefficient": 227},
 }
 
-# The FMUs with Co-Simulation only, for the FMI 3.0 importer: a Float64
-# output it saves and restores, and a Float64 input with the value it sets.
+# The FMUs with Co-Simulation only, for both importers: a Real (Float64)
+# output it saves and restores, and a Real (Float64) input with the value it
+# sets, looked up by name in each version's model description.
 CS_ONLY = {"HexacopterController": ("motor_speed_cmd[1]", "z", -1.0), "Wind": ("wind_x", "z", 10.0)}
 
+# Each version's Linux binary folder in its archives.
+PLATFORMS = {"fmi2": "linux64", "fmi3": "x86_64-linux"}
+FMI_VERSIONS = {"fmi2": "2.0", "fmi3": "3.0"}
+# The line each importer prints when a Co-Simulation-only FMU refused Model
+# Exchange at instantiation, and the function its message must name.
+ME_REFUSED = {"fmi2": ("fmi2Instantiate (fmi2ModelExchange) refused 0", "fmi2Instantiate"),
+              "fmi3": ("fmi3InstantiateModelExchange refused 0", "fmi3InstantiateModelExchange")}
+
 # (FMI version, FMU): what each test runs.
-CASES = [("fmi2", "Hexacopter"), ("fmi3", "Hexacopter"), *(("fmi3", name) for name in CS_ONLY)]
+CASES = [(version, name) for name in ("Hexacopter", *CS_ONLY) for version in SOURCES]
 CASE_IDS = [f"{version}-{name}" for version, name in CASES]
+
+
+def importer_arguments(version, name, description):
+    """The GUID (FMI 3.0: the instantiation token) an importer of `version`
+    gives FMU `name`, and its arguments after the cycles and steps."""
+    assert description.fmiVersion == FMI_VERSIONS[version], (version, name, description.fmiVersion)
+    guid = description.guid if version == "fmi2" else description.instantiationToken
+    if name not in CS_ONLY:
+        return guid, []
+    assert description.modelExchange is None, f"{name} is meant to be Co-Simulation only"
+    vrs = {v.name: v.valueReference for v in description.modelVariables}
+    output, input_, value = CS_ONLY[name]
+    return guid, ["cs-only", str(vrs[output]), str(vrs[input_]), str(value)]
 
 
 def functions_of(version):
@@ -72,28 +98,28 @@ def program(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def fmu_binary(fmu_path, unzipped, model_description, tmp_path_factory):
-    """An FMU's library, its GUID (FMI 3.0: the instantiation token) and the
-    importer's arguments after the cycles and steps. The other FMUs are the
-    archives `cargo xtask fmu` writes beside the hexacopter's."""
+def fmu_binary(fmu_path, unzipped, model_description, fmi3_dir, tmp_path_factory):
+    """An FMU's library in the archive of a version, its GUID (FMI 3.0: the
+    instantiation token) and the importer's arguments after the cycles and
+    steps. FMI 2.0: the FMU under test and the archives `cargo xtask fmu`
+    writes beside it; FMI 3.0: those in `fmi3/` beside it."""
     found = {}
 
-    def get(name):
-        if name not in found:
-            if name == "Hexacopter":
-                found[name] = (f"{unzipped}/binaries/linux64/Hexacopter.so", model_description.guid, [])
+    def get(version, name):
+        if (version, name) not in found:
+            if version == "fmi2" and name == "Hexacopter":
+                directory, description = unzipped, model_description
             else:
-                archive = pathlib.Path(fmu_path).parent / f"{name}.fmu"
+                archive = (pathlib.Path(fmu_path).parent if version == "fmi2" else fmi3_dir) / f"{name}.fmu"
                 assert archive.exists(), f"{archive} missing: run `cargo xtask fmu`"
-                directory = tmp_path_factory.mktemp(name)
+                directory = tmp_path_factory.mktemp(f"{version}-{name}")
                 extract(str(archive), str(directory))
                 description = read_model_description(str(archive), validate=True)
-                assert description.modelExchange is None, f"{name} is meant to be Co-Simulation only"
-                vrs = {v.name: v.valueReference for v in description.modelVariables}
-                output, input_, value = CS_ONLY[name]
-                found[name] = (f"{directory}/binaries/linux64/{name}.so", description.guid,
-                               ["cs-only", str(vrs[output]), str(vrs[input_]), str(value)])
-        return found[name]
+            guid, extra = importer_arguments(version, name, description)
+            library = f"{directory}/binaries/{PLATFORMS[version]}/{description.coSimulation.modelIdentifier}.so"
+            assert os.path.exists(library), f"{library} missing from the {version} archive of {name}"
+            found[version, name] = (library, guid, extra)
+        return found[version, name]
 
     return get
 
@@ -105,7 +131,7 @@ def native_runs(program, fmu_binary):
 
     def run(version, name):
         if (version, name) not in runs:
-            library, guid, extra = fmu_binary(name)
+            library, guid, extra = fmu_binary(version, name)
             runs[version, name] = subprocess.run(
                 [str(program(version)), library, guid, str(CYCLES), str(STEPS), *extra],
                 capture_output=True, text=True, timeout=120)
@@ -126,14 +152,15 @@ def test_the_c_program_uses_the_right_value_references(version, vrs, fmi3_path):
     assert numbers <= set(references.values())
 
 
-@pytest.mark.parametrize("version, name", CASES, ids=CASE_IDS)
-def test_every_function_natively(version, name, native_runs):
+def check_every_function(version, name, out, cycles=CYCLES):
+    """What an importer's run must show, on any platform: every function
+    found and called with the status expected, every error message naming
+    its function, the cycles done."""
     functions = functions_of(version)
     assert len(functions) == FUNCTION_COUNTS[version]
-    out = native_runs(version, name)
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-3000:]
     assert f"functions: {len(functions)}" in out.stdout
-    assert f"cycles: {CYCLES} x {STEPS} steps" in out.stdout
+    assert f"cycles: {cycles} x {STEPS} steps" in out.stdout
     assert "failures: 0" in out.stdout and "fatal 0" in out.stdout
     called = {line.split()[0] for line in out.stdout.splitlines() if line.startswith(version)}
     # fmi2Instantiate and fmi2FreeInstance return no status; the cycles call
@@ -149,9 +176,14 @@ def test_every_function_natively(version, name, native_runs):
         for interface in ("Co-Simulation", "Model Exchange"):
             assert re.search(rf"derivatives \({interface}\): \d+ x \d+, \d+ nonzero, 0 mismatches", out.stdout)
     if name in CS_ONLY:
-        assert "fmi3InstantiateModelExchange refused 0" in out.stdout
-        assert "] fmi3InstantiateModelExchange: ModelExchange is not offered: this FMU offers Co-Simulation only" \
-            in out.stderr
+        refused, function = ME_REFUSED[version]
+        assert refused in out.stdout
+        assert f"] {function}: ModelExchange is not offered: this FMU offers Co-Simulation only" in out.stderr
+
+
+@pytest.mark.parametrize("version, name", CASES, ids=CASE_IDS)
+def test_every_function_natively(version, name, native_runs):
+    check_every_function(version, name, native_runs(version, name))
 
 
 def test_fmi3_messages_name_no_fmi2_function(native_runs):
@@ -175,7 +207,7 @@ def test_every_function_under_valgrind(version, name, program, fmu_binary):
     (the README's claim). Checked with 10,000 cycles: nothing is left, not even
     by libc or the dynamic loader, so no suppression is needed."""
     valgrind = require("valgrind")
-    library, guid, extra = fmu_binary(name)
+    library, guid, extra = fmu_binary(version, name)
     start = time.monotonic()
     out = subprocess.run([valgrind, *VALGRIND_MEMCHECK, str(program(version)), library, guid, str(CYCLES),
                           str(STEPS), *extra],

@@ -15,6 +15,7 @@ use hexacopter_core::variables::{model_description_xml, model_description_xml_fm
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
+use crate::platforms::{Platform, HOST};
 use crate::{cargo, documentation, header, root, run};
 
 /// Set to a directory, the library is built there (`--target-dir`) and the
@@ -22,19 +23,43 @@ use crate::{cargo, documentation, header, root, run};
 /// builds from nothing in fresh directories.
 const TARGET_DIR_VARIABLE: &str = "XTASK_FMU_TARGET_DIR";
 
+/// One FMU's cdylib crate.
+pub struct FmuCrate {
+    /// Its cargo package.
+    pub package: &'static str,
+    /// Its library's crate name (the file is `lib<name>.so`, `<name>.dll`, ...).
+    pub lib_name: &'static str,
+}
+
+/// The FMU crates, built together: the hexacopter, the controller, the wind.
+pub const CRATES: [FmuCrate; 3] = [
+    FmuCrate {
+        package: "hexacopter",
+        lib_name: "hexacopter",
+    },
+    FmuCrate {
+        package: "hexacopter-controller-fmu",
+        lib_name: "HexacopterController",
+    },
+    FmuCrate {
+        package: "wind-fmu",
+        lib_name: "Wind",
+    },
+];
+
 /// Builds the three FMUs into `target/fmu/` and returns the hexacopter's path.
 pub fn build() -> Result<PathBuf, String> {
     build_all().map(|paths| paths[0].clone())
 }
 
-/// Builds every FMU of the workspace: `Hexacopter.fmu`,
+/// Builds every FMU of the workspace for this machine: `Hexacopter.fmu`,
 /// `HexacopterController.fmu`, `Wind.fmu` in that order, as FMI 2.0, then the
 /// same as FMI 3.0.
 pub fn build_all() -> Result<Vec<PathBuf>, String> {
     let mut build = cargo();
     build.args(["build", "--release", "--lib"]);
-    for package in ["hexacopter", "hexacopter-controller-fmu", "wind-fmu"] {
-        build.args(["--package", package]);
+    for fmu in &CRATES {
+        build.args(["--package", fmu.package]);
     }
     let target = match std::env::var_os(TARGET_DIR_VARIABLE) {
         Some(dir) => {
@@ -46,26 +71,15 @@ pub fn build_all() -> Result<Vec<PathBuf>, String> {
     run(&mut build)?;
     header::generate()?;
     let out_dir = target.join("fmu");
-    std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
-    // The hexacopter's model description is also kept beside the archives,
-    // for reading and for tests.
-    let xml = model_description_xml::<Simulator>();
-    std::fs::write(out_dir.join("modelDescription.xml"), &xml).map_err(|e| e.to_string())?;
-    let fmus = [
-        package::<Simulator>(&target, "libhexacopter.so", &documentation::index_html())?,
-        package::<Controller>(
-            &target,
-            "libHexacopterController.so",
-            &documentation::controller_html(),
-        )?,
-        package::<WindField>(&target, "libWind.so", &documentation::wind_html())?,
-    ];
-    for path in crate::ssp::generate(&out_dir)? {
+    let release = target.join("release");
+    let paths = package_all(&out_dir, &[HOST], &|platform, lib_name| {
+        let path = release.join(platform.library_file(lib_name));
+        std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))
+    })?;
+    for path in crate::ssp::generate(&out_dir, &root().join("systems"))? {
         println!("wrote {}", path.display());
     }
-    // The FMI 2.0 archives first: `build` returns the hexacopter's.
-    let (fmi2, fmi3): (Vec<_>, Vec<_>) = fmus.into_iter().unzip();
-    Ok(fmi2.into_iter().chain(fmi3).collect())
+    Ok(paths)
 }
 
 /// The directory of the FMI 3.0 archives, inside the FMI 2.0 ones' `fmu_dir`.
@@ -73,52 +87,102 @@ pub fn fmi3_dir(fmu_dir: &Path) -> PathBuf {
     fmu_dir.join("fmi3")
 }
 
-/// Writes the FMI 2.0 and the FMI 3.0 archive of model `M` from its built
-/// library, `target/fmu/<modelIdentifier>.fmu` and
-/// `target/fmu/fmi3/<modelIdentifier>.fmu`, and returns their paths.
-fn package<M: FmuModel>(target: &Path, library: &str, html: &str) -> Result<(PathBuf, PathBuf), String> {
+/// A platform's build of a library: its bytes, given the platform and the
+/// library's crate name.
+pub type Library<'a> = dyn Fn(&Platform, &str) -> Result<Vec<u8>, String> + 'a;
+
+/// Writes the three FMUs into `out_dir` (FMI 2.0) and its `fmi3/` (FMI 3.0),
+/// each with a binary for every platform of `platforms`, and the hexacopter's
+/// model description beside them; returns the archives' paths, the FMI 2.0
+/// ones first, the hexacopter's first of each.
+pub fn package_all(
+    out_dir: &Path,
+    platforms: &[&Platform],
+    library: &Library,
+) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(out_dir).map_err(|e| e.to_string())?;
+    // The hexacopter's model description is also kept beside the archives,
+    // for reading and for tests.
+    let xml = model_description_xml::<Simulator>();
+    std::fs::write(out_dir.join("modelDescription.xml"), &xml).map_err(|e| e.to_string())?;
+    let fmus = [
+        package::<Simulator>(
+            out_dir,
+            &CRATES[0],
+            &documentation::index_html(),
+            platforms,
+            library,
+        )?,
+        package::<Controller>(
+            out_dir,
+            &CRATES[1],
+            &documentation::controller_html(),
+            platforms,
+            library,
+        )?,
+        package::<WindField>(
+            out_dir,
+            &CRATES[2],
+            &documentation::wind_html(),
+            platforms,
+            library,
+        )?,
+    ];
+    let (fmi2, fmi3): (Vec<_>, Vec<_>) = fmus.into_iter().unzip();
+    Ok(fmi2.into_iter().chain(fmi3).collect())
+}
+
+/// Writes the FMI 2.0 and the FMI 3.0 archive of model `M`, whose library is
+/// `fmu`'s, `<out_dir>/<modelIdentifier>.fmu` and
+/// `<out_dir>/fmi3/<modelIdentifier>.fmu`, and returns their paths.
+fn package<M: FmuModel>(
+    out_dir: &Path,
+    fmu: &FmuCrate,
+    html: &str,
+    platforms: &[&Platform],
+    library: &Library,
+) -> Result<(PathBuf, PathBuf), String> {
     let identifier = M::INFO.model_identifier;
-    let library = target.join("release").join(library);
-    let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
-    let fmu_dir = target.join("fmu");
-    let fmi2 = fmu_dir.join(format!("{identifier}.fmu"));
-    let fmi3 = fmi3_dir(&fmu_dir).join(format!("{identifier}.fmu"));
-    // The binaries' folder is each version's platform name: FMI 2.0's
-    // `linux64`, FMI 3.0's platform tuple `x86_64-linux`.
+    let binaries = platforms
+        .iter()
+        .map(|platform| Ok((*platform, library(platform, fmu.lib_name)?)))
+        .collect::<Result<Vec<_>, String>>()?;
+    let fmi2 = out_dir.join(format!("{identifier}.fmu"));
+    let fmi3 = fmi3_dir(out_dir).join(format!("{identifier}.fmu"));
+    // The binaries' folders are each version's platform names: FMI 2.0's
+    // `linux64`, FMI 3.0's platform tuple `x86_64-linux`, and so on.
+    let named = |folder: fn(&Platform) -> &'static str| -> Vec<(String, &[u8])> {
+        binaries
+            .iter()
+            .map(|(p, bytes)| {
+                (
+                    format!("binaries/{}/{identifier}.{}", folder(p), p.extension),
+                    bytes.as_slice(),
+                )
+            })
+            .collect()
+    };
     write_archive(
         &fmi2,
         &model_description_xml::<M>(),
-        "linux64",
-        identifier,
-        &binary,
+        &named(|p| p.fmi2_folder),
         html,
     )?;
     write_archive(
         &fmi3,
         &model_description_xml_fmi3::<M>(),
-        "x86_64-linux",
-        identifier,
-        &binary,
+        &named(|p| p.fmi3_folder),
         html,
     )?;
     Ok((fmi2, fmi3))
 }
 
-/// Writes one archive: the model description, the library as
-/// `binaries/<platform>/<identifier>.so`, the documentation.
-fn write_archive(
-    path: &Path,
-    xml: &str,
-    platform: &str,
-    identifier: &str,
-    binary: &[u8],
-    html: &str,
-) -> Result<(), String> {
-    let entries: [(String, &[u8]); 3] = [
-        ("modelDescription.xml".into(), xml.as_bytes()),
-        (format!("binaries/{platform}/{identifier}.so"), binary),
-        ("documentation/index.html".into(), html.as_bytes()),
-    ];
+/// Writes one archive: the model description, the binaries (path in the
+/// archive, bytes), the documentation.
+fn write_archive(path: &Path, xml: &str, binaries: &[(String, &[u8])], html: &str) -> Result<(), String> {
+    let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
+    entries.extend(binaries.iter().cloned());
+    entries.push(("documentation/index.html".into(), html.as_bytes()));
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }

@@ -1,19 +1,27 @@
 //! Project automation, run as `cargo xtask <command>`:
 //! - `fmu`: build and package the three FMUs into `target/fmu/` (FMI 2.0)
 //!   and `target/fmu/fmi3/` (FMI 3.0), and the coupled systems into `systems/`
+//! - `dist`: the same FMUs with binaries for every platform (linux64, win64,
+//!   aarch64 Linux, both macOS), the systems, the docs and SHA256SUMS in
+//!   `target/dist/` (docs/platforms.md)
 //! - `simulate [scenario] [--airframe NAME]`: a scenario through fmpy;
 //!   `simulate closed_loop [--master NAME]`: the coupled system through a master
 //! - `sweep studies/NAME.toml`: a Monte Carlo study on Dask, of a scenario or
 //!   of a coupled system (docs/studies.md)
 //! - `test`: every test (Rust, then the FMUs through fmpy, libcosimpy, ecos,
 //!   fmu-manipulation-toolbox, Dask, C and valgrind)
+//! - `cross-test`: the core crate's unit tests built for win64 and aarch64
+//!   Linux and run under Wine and QEMU (a part of `test`)
 //! - `bench [--baseline LIB XML]`: the benchmarks and the C baseline
 
 #![forbid(unsafe_code)]
 
+mod cross_tests;
+mod dist;
 mod documentation;
 mod fmu;
 mod header;
+mod platforms;
 mod python;
 mod ssp;
 mod system;
@@ -29,11 +37,13 @@ fn main() -> ExitCode {
                 println!("wrote {}", path.display());
             }
         }),
+        Some("dist") => dist::dist().map(|_| ()),
         Some("simulate") => simulate(&args[1..]),
         Some("sweep") => sweep(&args[1..]),
         Some("test") => test(),
+        Some("cross-test") => python::venv_bin().and_then(|bin| cross_tests::unit_tests(&bin)),
         Some("bench") => bench(&args[1..]),
-        _ => Err("usage: cargo xtask fmu | simulate [scenario] [--airframe NAME] | simulate closed_loop [--master NAME] | sweep STUDY | test | bench [--baseline LIB XML]".to_string()),
+        _ => Err("usage: cargo xtask fmu | dist | simulate [scenario] [--airframe NAME] | simulate closed_loop [--master NAME] | sweep STUDY | test | cross-test | bench [--baseline LIB XML]".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -119,14 +129,26 @@ fn sweep(args: &[String]) -> Result<(), String> {
         .arg(&fmu))
 }
 
+/// Every test: the Rust tests, then every platform's build (`dist`) and the
+/// core unit tests under Wine and QEMU, then the Python tests of the host's
+/// FMUs and of the multi-platform archives.
 fn test() -> Result<(), String> {
-    system::ensure(&[system::VALGRIND, system::LIBTBB])?;
+    system::ensure(&[
+        system::VALGRIND,
+        system::LIBTBB,
+        system::WINE,
+        system::QEMU_AARCH64,
+    ])?;
     run(cargo().args(["test", "--workspace"]))?;
     let fmu = fmu::build()?;
+    let dist = dist::dist()?;
+    cross_tests::unit_tests(&python::venv_bin()?)?;
     let python = python::venv()?;
     run(Command::new(python)
         .args(["-m", "pytest", "tests/python", "-q", "-rs", "--fmu"])
-        .arg(&fmu))
+        .arg(&fmu)
+        .arg("--dist")
+        .arg(&dist))
 }
 
 /// The fmi2DoStep cases of `benches/c/fmu_step.c`, with what they are.

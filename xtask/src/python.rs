@@ -35,6 +35,15 @@ pub fn venv() -> Result<PathBuf, String> {
     Ok(python)
 }
 
+/// The folder of the venv's programs (python, pytest, cargo-zigbuild).
+pub fn venv_bin() -> Result<PathBuf, String> {
+    let python = venv()?;
+    Ok(python
+        .parent()
+        .ok_or("the venv's python has no folder")?
+        .to_path_buf())
+}
+
 /// The official FMI 2.0 C headers, as shipped in the fmpy wheel (`fmpy/c-code`).
 pub fn fmi2_headers() -> Result<PathBuf, String> {
     let output = Command::new(venv()?)

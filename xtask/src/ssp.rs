@@ -216,15 +216,15 @@ fn ssd(name: &str, description: &str, parameter_set: &str, components: &[Compone
     x
 }
 
-/// Writes `systems/<name>.ssp` with the FMUs of `fmu_dir` and returns its path.
+/// Writes `<dir>/<name>.ssp` with the FMUs of `fmu_dir` and returns its path.
 fn write_ssp(
     name: &str,
     ssd_text: &str,
     fmu_dir: &Path,
+    dir: &Path,
     components: &[Component],
 ) -> Result<PathBuf, String> {
-    let dir = root().join("systems");
-    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     let path = dir.join(format!("{name}.ssp"));
     let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut zip = ZipWriter::new(file);
@@ -251,9 +251,9 @@ fn write_ssp(
 const CALM: &str =
     "The hexacopter (control mode 0), its controller FMU and a calm wind: the paper's section 4.2 task";
 
-/// Generates the systems from the FMUs in `fmu_dir` (and its FMI 3.0
-/// archives in `fmi3/`); returns their paths.
-pub fn generate(fmu_dir: &Path) -> Result<Vec<PathBuf>, String> {
+/// Generates the systems into `dir` from the FMUs in `fmu_dir` (and its FMI
+/// 3.0 archives in `fmi3/`); returns their paths.
+pub fn generate(fmu_dir: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let calm = components("paper", &[("mean_wind_speed", toml::Value::Float(0.0))])?;
     let windy = components(
         "typhoon_h480",
@@ -270,6 +270,7 @@ pub fn generate(fmu_dir: &Path) -> Result<Vec<PathBuf>, String> {
             "closed_loop",
             &ssd("closed_loop", CALM, "section_4_2", &calm),
             fmu_dir,
+            dir,
             &calm,
         )?,
         write_ssp(
@@ -282,12 +283,14 @@ pub fn generate(fmu_dir: &Path) -> Result<Vec<PathBuf>, String> {
                 &windy,
             ),
             fmu_dir,
+            dir,
             &windy,
         )?,
         write_ssp(
             "closed_loop_fmi3",
             &ssd("closed_loop_fmi3", &format!("{CALM}, as FMI 3.0 FMUs"), "section_4_2", &calm),
             &crate::fmu::fmi3_dir(fmu_dir),
+            dir,
             &calm,
         )?,
     ])

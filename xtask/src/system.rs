@@ -6,35 +6,70 @@ use std::process::Command;
 
 use crate::run;
 
-/// A program or shared library the tests need and the Debian package that provides it.
+/// What kind of thing a [`Tool`] is, and so how it is looked for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// A command, on PATH or by its absolute path.
+    Program,
+    /// A shared library, by its soname (looked up with ldconfig).
+    Library,
+    /// A file a package installs, by its absolute path.
+    File,
+}
+
+/// A program, shared library or file the tests need and the Debian package
+/// that provides it.
+#[derive(Debug, Clone, Copy)]
 pub struct Tool {
-    /// The program, as looked up on PATH, or the library's soname.
-    pub program: &'static str,
-    /// Whether `program` is a shared library (looked up with ldconfig).
-    pub library: bool,
+    /// The program, the library's soname or the file's path.
+    pub name: &'static str,
+    /// How it is looked for.
+    pub kind: Kind,
     /// The Debian package to install when it is missing.
     pub package: &'static str,
 }
 
+impl Tool {
+    /// A command of a package.
+    pub const fn program(name: &'static str, package: &'static str) -> Tool {
+        Tool {
+            name,
+            kind: Kind::Program,
+            package,
+        }
+    }
+
+    /// A file of a package.
+    pub const fn file(name: &'static str, package: &'static str) -> Tool {
+        Tool {
+            name,
+            kind: Kind::File,
+            package,
+        }
+    }
+}
+
 /// valgrind: the C boundary's memory and leak checks (tests/python/test_valgrind.py).
-pub const VALGRIND: Tool = Tool {
-    program: "valgrind",
-    library: false,
-    package: "valgrind",
-};
+pub const VALGRIND: Tool = Tool::program("valgrind", "valgrind");
 
 /// Intel's TBB, which ecospy's libecos needs (the ecos master of the coupled system).
 pub const LIBTBB: Tool = Tool {
-    program: "libtbb.so.12",
-    library: true,
+    name: "libtbb.so.12",
+    kind: Kind::Library,
     package: "libtbb12",
 };
 
+/// Wine, which runs the win64 binaries' tests (tests/python/test_platforms.py).
+pub const WINE: Tool = Tool::program("/usr/lib/wine/wine64", "wine64");
+
+/// QEMU's user-mode emulator, which runs the aarch64 Linux binaries' tests.
+pub const QEMU_AARCH64: Tool = Tool::program("qemu-aarch64", "qemu-user");
+
 fn present(tool: &Tool) -> bool {
-    let check = if tool.library {
-        format!("ldconfig -p | grep -q '{}'", tool.program)
-    } else {
-        format!("command -v {}", tool.program)
+    let check = match tool.kind {
+        Kind::Program => format!("command -v {}", tool.name),
+        Kind::Library => format!("ldconfig -p | grep -q '{}'", tool.name),
+        Kind::File => format!("test -e {}", tool.name),
     };
     Command::new("sh")
         .args(["-c", &check])
@@ -67,7 +102,7 @@ pub fn ensure(tools: &[Tool]) -> Result<(), String> {
     if !(is_root() && on_path("apt-get")) {
         return Err(format!(
             "the tests need {}; install with: sudo apt-get install {}",
-            missing.iter().map(|t| t.program).collect::<Vec<_>>().join(", "),
+            missing.iter().map(|t| t.name).collect::<Vec<_>>().join(", "),
             packages.join(" ")
         ));
     }
@@ -80,7 +115,7 @@ pub fn ensure(tools: &[Tool]) -> Result<(), String> {
     match missing.iter().find(|t| !present(t)) {
         Some(t) => Err(format!(
             "{} is still missing after installing {}",
-            t.program, t.package
+            t.name, t.package
         )),
         None => Ok(()),
     }
