@@ -32,7 +32,12 @@ pub fn unit_tests(venv_bin: &Path) -> Result<(), String> {
         } else {
             system::QEMU_AARCH64
         }])?;
-        let target_dir = dist::build_dir(route);
+        // Its own target directory: the tests run while `cargo xtask dist`
+        // may use the release builds' one (the Python tests call it).
+        let route_dir = dist::build_dir(route);
+        let target_dir = root()
+            .join("target/cross-tests")
+            .join(route_dir.file_name().expect("a route's folder has a name"));
         let mut command = platforms::cargo_command(platform, route, "test", &target_dir, venv_bin);
         command
             .args(["--package", "hexacopter-core", "--lib"])

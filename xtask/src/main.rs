@@ -129,9 +129,10 @@ fn sweep(args: &[String]) -> Result<(), String> {
         .arg(&fmu))
 }
 
-/// Every test: the Rust tests, then every platform's build (`dist`) and the
-/// core unit tests under Wine and QEMU, then the Python tests of the host's
-/// FMUs and of the multi-platform archives.
+/// Every test: the Rust tests, then every platform's build (`dist`), then the
+/// Python tests of the host's FMUs and of the multi-platform archives while
+/// the core unit tests are built for win64 and aarch64 and run under Wine and
+/// QEMU beside them (the Python tests leave the second core mostly idle).
 fn test() -> Result<(), String> {
     system::ensure(&[
         system::VALGRIND,
@@ -142,13 +143,44 @@ fn test() -> Result<(), String> {
     run(cargo().args(["test", "--workspace"]))?;
     let fmu = fmu::build()?;
     let dist = dist::dist()?;
-    cross_tests::unit_tests(&python::venv_bin()?)?;
+    let cross_log = root().join("target/cross-test.log");
+    let log = std::fs::File::create(&cross_log).map_err(|e| format!("{}: {e}", cross_log.display()))?;
+    let stderr = log.try_clone().map_err(|e| e.to_string())?;
+    let executable = std::env::current_exe().map_err(|e| e.to_string())?;
+    println!(
+        "xtask: the core unit tests for win64 and aarch64 run beside the Python tests, into {}",
+        cross_log.display()
+    );
+    let mut cross = Command::new(executable)
+        .arg("cross-test")
+        .current_dir(root())
+        .stdout(log)
+        .stderr(stderr)
+        .spawn()
+        .map_err(|e| format!("cargo xtask cross-test: {e}"))?;
     let python = python::venv()?;
-    run(Command::new(python)
+    let pytest = run(Command::new(python)
         .args(["-m", "pytest", "tests/python", "-q", "-rs", "--fmu"])
         .arg(&fmu)
         .arg("--dist")
-        .arg(&dist))
+        .arg(&dist));
+    let cross_status = cross.wait().map_err(|e| e.to_string())?;
+    let cross_output = std::fs::read_to_string(&cross_log).map_err(|e| e.to_string())?;
+    println!("\n--- cargo xtask cross-test ({}) ---", cross_log.display());
+    for line in cross_output
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("Compiling"))
+    {
+        println!("{line}");
+    }
+    pytest?;
+    if cross_status.success() {
+        Ok(())
+    } else {
+        Err(format!(
+            "cargo xtask cross-test failed ({cross_status}): see above"
+        ))
+    }
 }
 
 /// The fmi2DoStep cases of `benches/c/fmu_step.c`, with what they are.
