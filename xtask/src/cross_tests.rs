@@ -41,6 +41,17 @@ pub fn unit_tests(venv_bin: &Path) -> Result<(), String> {
         let mut command = platforms::cargo_command(platform, route, "test", &target_dir, venv_bin);
         command
             .args(["--package", "hexacopter-core", "--lib"])
+            // Unoptimized and without debug information: building the
+            // standard library and every dependency so takes a fraction of
+            // the time, and the unit tests need no speed.
+            .args([
+                "--config",
+                "profile.dev.opt-level=0",
+                "--config",
+                "profile.dev.debug=0",
+                "--config",
+                "profile.dev.package.\"*\".opt-level=0",
+            ])
             .env(platform.cargo_variable("RUNNER"), runner.join(" "));
         if platform.checked == Checked::UnderWine {
             wine_stand_in(platform, &target_dir)?;
