@@ -139,11 +139,11 @@ const KNOWN: &[(&str, &str)] = &[
     ),
     (
         "H4",
-        "an FMU state from crafted (re-checksummed) bytes is not checked for consistent clocks: e.g. a \
-         Co-Simulation state in control_mode 2 at time 0.123 (sample index 123) with its time bytes set to 1e9 \
-         loads (fmi2DeSerializeFMUstate, fmi2SetFMUstate: fmi2OK), and the next fmi2DoStep(1e9, 1e-3) runs \
-         every missed sample (~1e12: a hang; the work limit counts only the step's own samples); from such \
-         states fmi2NewDiscreteStates may also return a nextEventTime before the time",
+        "Model Exchange, an FMU state from crafted (re-checksummed) bytes: its clocks are checked when it \
+         loads (finite, periods within their parameters' ranges) and a Co-Simulation step from it skips \
+         the samples its clock missed, but its sample index at its time is not known here and may be 2^64 \
+         or more (KNOWN B4's saturation, e.g. a time of 1.8e308): fmi2NewDiscreteStates may then return a \
+         nextEventTime before the time",
     ),
 ];
 
@@ -348,7 +348,8 @@ struct Snap {
     clock: f64,
     /// Model Exchange: the continuous states last set, if unchanged since.
     x: Option<[f64; NX]>,
-    /// Restored from crafted bytes: clocks and values unknown (KNOWN H4).
+    /// Restored from crafted bytes: clocks and values unknown (steps from it
+    /// are checked to return; its event iteration is KNOWN H4).
     crafted: bool,
 }
 
@@ -2075,9 +2076,6 @@ impl Fuzz {
                 "fmi2DeSerializeFMUstate returned {slot:p} for *FMUstate = {before:p}"
             ));
         }
-        if loads.is_none() {
-            self.known("H4");
-        }
         let entry = Saved {
             ptr: slot,
             blob: snap.is_some().then(|| bytes.clone()),
@@ -2624,12 +2622,8 @@ impl Fuzz {
     fn op_do_step(&mut self, i: usize) {
         let illegal = self.gate(DoStep, i);
         let m = self.insts[i].m.clone();
-        if illegal.is_none() && m.crafted && !self.strict("H4") {
-            self.known("H4");
-            return;
-        }
-        // From crafted bytes (strict H4 only) the model knows nothing but what
-        // it reads from the FMU.
+        // From crafted bytes the model knows nothing but what it reads from the
+        // FMU: the step must return, with fmi2OK or fmi2Error.
         let t = if m.crafted { self.actual(i).1 } else { m.time };
         let info = m.info();
         let strict = self.strict("B5");
@@ -2715,6 +2709,21 @@ impl Fuzz {
                 beyond(rng)
             };
         }
+        // From crafted bytes the work is unknown: a step cheap whatever the
+        // state holds (loading checks integrator_max_step >= 1e-6 s and a
+        // control period >= 1e-5 s), or beyond the work limit whatever it
+        // holds (integrator_max_step <= 0.1 s).
+        if m.crafted && h_ok(h) {
+            let cheap = COST_CAP / (1e6 + 1e5);
+            let beyond_any = WORK_LIMIT * 0.1;
+            if h > cheap && h < beyond_any {
+                h = if rng.chance(0.5) {
+                    rng.range(1e-4, cheap)
+                } else {
+                    beyond_any * rng.pick(&[1.01, 1e3])
+                };
+            }
+        }
         let (h_ok, stop_verdict, too_long) = (h_ok(h), stop_verdict(h), too_long(h));
         let end = current + h;
         let past_b5 = h_ok && b5(h) && m.stop.is_some_and(|stop| end > stop);
@@ -2740,7 +2749,7 @@ impl Fuzz {
             } else if !h_ok {
                 Expect::refusal("step size not finite and > 0", &["communicationStepSize"])
             } else if m.crafted {
-                // Strict mode only (KNOWN H4): stop time and parameters unknown.
+                // Stop time and parameters unknown.
                 Expect::any(&[fmi2OK, fmi2Error], "restored from crafted bytes")
             } else if stop_verdict == Some(false) {
                 Expect::refusal("past stopTime", &["stopTime"])

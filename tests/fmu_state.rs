@@ -331,6 +331,112 @@ fn reseal(bytes: &mut [u8]) {
     bytes[n..].copy_from_slice(&checksum.to_le_bytes());
 }
 
+/// Runs `f` on its own thread and fails the test if it has not returned
+/// after `seconds`: a hang detector for calls that must return, with a
+/// limit far above their time (not a speed test).
+fn returns_within<T: Send + 'static>(seconds: u64, what: &str, f: impl FnOnce() -> T + Send + 'static) -> T {
+    let (done, result) = std::sync::mpsc::channel();
+    std::thread::spawn(move || done.send(f()));
+    match result.recv_timeout(std::time::Duration::from_secs(seconds)) {
+        Ok(value) => value,
+        Err(std::sync::mpsc::RecvTimeoutError::Timeout) => panic!("{what} did not return within {seconds} s"),
+        Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => panic!("{what} panicked (above)"),
+    }
+}
+
+/// The fuzzer's former KNOWN H4: a Co-Simulation state in mode 2 at 0.123 s
+/// (the controller's clock at sample 123) with every copy of its time's bytes
+/// set to 1e9 s and the checksum recomputed. It loads (its clocks are finite,
+/// with a period above 0), and the next fmi2DoStep(1e9, 1e-3) returns after
+/// one controller sample at the latest instant rather than serving the 10^12
+/// it skipped (hours); the steps after it follow the clock as usual.
+#[test]
+fn a_crafted_state_far_ahead_of_its_clocks_does_not_hang_the_next_step() {
+    let flight = Flight::Position;
+    let mut inst = instance(Interface::CoSimulation);
+    inst.enter_initialization_mode().unwrap();
+    inst.model.params.control_mode = flight.mode();
+    inst.exit_initialization_mode().unwrap();
+    for _ in 0..123 {
+        let t = inst.time();
+        flight.inputs(t, &mut inst.model.inputs);
+        inst.do_step(t, 1e-3).unwrap();
+    }
+    let time = inst.time();
+    let mut bytes = serialize(&inst);
+    let at = HEADER_LEN + guid::<Simulator>().len();
+    let (old, new) = (time.to_le_bytes(), 1e9f64.to_le_bytes());
+    let mut copies = 0;
+    for i in at..bytes.len() - 8 - 8 {
+        if bytes[i..i + 8] == old {
+            bytes[i..i + 8].copy_from_slice(&new);
+            copies += 1;
+        }
+    }
+    assert!(copies >= 1, "the time {time} is not in the payload");
+    reseal(&mut bytes);
+    // On a thread of its own, as an instance holds the logger's raw pointer.
+    let times = returns_within(120, "fmi2DoStep from the crafted state", move || {
+        let mut forged = instance(Interface::CoSimulation);
+        let state = forged.deserialize_fmu_state(&bytes).expect("finite clocks load");
+        forged.set_fmu_state(&state).unwrap();
+        let loaded = forged.time();
+        forged
+            .do_step(1e9, 1e-3)
+            .expect("the step from the crafted state succeeds");
+        let first = forged.time();
+        // Then the clock ticks as in any run.
+        for _ in 0..10 {
+            let t = forged.time();
+            forged.do_step(t, 1e-3).unwrap();
+        }
+        (loaded, first, forged.time())
+    });
+    assert_eq!(times.0, 1e9);
+    assert_eq!(times.1, 1e9 + 1e-3);
+    assert!((times.2 - (1e9 + 11e-3)).abs() < 1e-6, "{times:?}");
+}
+
+/// A state whose controller clock starts at -inf (it would never advance:
+/// every step an endless loop) or ticks with a period of 0 is refused when
+/// it is read, naming the clock.
+#[test]
+fn a_crafted_state_with_a_broken_clock_is_refused() {
+    let flight = Flight::Position;
+    let mut inst = flight.start();
+    let period = inst.model.params.control_period;
+    // A clock that starts at 2.5 s, which no other value of the payload is.
+    inst.setup_experiment(None, 2.5, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.exit_initialization_mode().unwrap();
+    let blob = serialize(&inst);
+    let at = HEADER_LEN + guid::<Simulator>().len();
+    // SampleClock { start, period, next }: the start's bytes, then the period's.
+    let pattern = [2.5f64.to_le_bytes(), period.to_le_bytes()].concat();
+    let clock = (at..blob.len() - 16)
+        .find(|&i| blob[i..i + 16] == pattern[..])
+        .expect("the controller clock is in the payload");
+    for (offset, value, why) in [
+        (
+            0,
+            f64::NEG_INFINITY,
+            "the controller clock's start -inf is not finite",
+        ),
+        (8, 0.0, "the controller clock's period 0 is not finite and > 0"),
+        (
+            8,
+            -period,
+            "the controller clock's period -0.001 is not finite and > 0",
+        ),
+    ] {
+        let mut bytes = blob.clone();
+        bytes[clock + offset..clock + offset + 8].copy_from_slice(&value.to_le_bytes());
+        reseal(&mut bytes);
+        let message = deserialize_error(&bytes);
+        assert!(message.contains(why), "{message}");
+    }
+}
+
 fn deserialize_error(bytes: &[u8]) -> String {
     let inst = instance(Interface::CoSimulation);
     match inst.deserialize_fmu_state(bytes) {

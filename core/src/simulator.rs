@@ -350,7 +350,9 @@ impl Simulator {
         let controlled = self.is_controlled();
         let clocks = [controlled.then_some(self.controller_clock), self.imu_clock];
         let samples: f64 = clocks.iter().flatten().map(|c| c.count_in(h)).sum();
-        let work = h / self.params.max_step + samples;
+        // The plant's own step, which its sub-steps take, and the ramp's:
+        // the same in every run, but not in an FMU state crafted from bytes.
+        let work = h / self.params.max_step.min(self.plant.max_step()) + samples;
         check_step(h, end, work, clocks.iter().flatten())?;
         // Some slope != 0.0 exactly when their bits, sign bits shifted out,
         // are not all zero: one branch-free test of the six.
@@ -376,6 +378,12 @@ impl Simulator {
             self.plant
                 .set_inputs(&self.inputs.motor_speeds, &self.surroundings)
                 .map_err(SimError::Input)?;
+        }
+        if controlled {
+            self.controller_clock.skip_missed(time);
+        }
+        if let Some(clock) = &mut self.imu_clock {
+            clock.skip_missed(time);
         }
         match clocks
             .iter()
@@ -540,6 +548,15 @@ impl Simulator {
     /// Simulation time (s).
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// Checks the sample clocks of a simulator decoded from bytes (an FMU
+    /// state), the controller's period at least `control_period_min` (s):
+    /// see [`SampleClock::check`]. The IMU's may be any above 0, as its
+    /// parameter.
+    pub fn check_clocks(&self, control_period_min: f64) -> Result<(), String> {
+        self.controller_clock.check("controller", control_period_min)?;
+        self.imu_clock.map_or(Ok(()), |clock| clock.check("IMU", 0.0))
     }
 
     /// The plant.

@@ -17,6 +17,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 # The official FMI C headers, shipped with fmpy.
 OFFICIAL = pathlib.Path(fmpy.__file__).parent / "c-code"
 SCENARIOS = ROOT / "scenarios"
+# What every archive carries in documentation/licenses/ (tests/python/test_licenses.py).
+LICENSE_FILES = ["documentation/licenses/license.txt", "documentation/licenses/THIRD-PARTY-NOTICES.txt"]
 
 # Leak check of the C importers: every kind of leak counts as an error, "still
 # reachable" included, so a clean run means that every heap block was freed.

@@ -92,15 +92,19 @@ ARCHIVES = ["fmu/Hexacopter.fmu", "fmu/fmi3/Hexacopter.fmu"]  # the FMI 2.0 one 
 
 
 def test_archive_is_reproducible(fmu_path, tmp_path):
-    """`cargo xtask fmu` run twice from nothing, in two fresh target
-    directories (XTASK_FMU_TARGET_DIR, see xtask/src/fmu.rs), writes the same
-    archives byte for byte, FMI 2.0 and FMI 3.0: the compiled library as well
-    as the zip around it (fixed timestamps and permissions). Two clean release
-    builds: about two minutes each on a 2-core machine."""
+    """`cargo xtask fmu` run from nothing, in a fresh target directory
+    (XTASK_FMU_TARGET_DIR, see xtask/src/fmu.rs), writes the same archives
+    byte for byte as the build of the FMUs under test, FMI 2.0 and FMI 3.0:
+    the compiled library as well as the zip around it (fixed timestamps and
+    permissions). Where the FMUs under test are not target/fmu's (built from
+    another tree), two builds from nothing are compared instead. A clean
+    release build: about two minutes on a 2-core machine."""
     cargo = require(os.environ.get("CARGO", "cargo"))
-    archives = []
+    under_test_here = pathlib.Path(fmu_path).resolve() == (ROOT / "target/fmu/Hexacopter.fmu").resolve()
+    builds = ("fresh",) if under_test_here else ("first", "second")
+    archives = [[(ROOT / "target" / archive).read_bytes() for archive in ARCHIVES]] if under_test_here else []
     try:
-        for name in ("first", "second"):
+        for name in builds:
             target = tmp_path / name
             result = subprocess.run([cargo, "xtask", "fmu"], cwd=ROOT, capture_output=True, text=True,
                                     env={**os.environ, "XTASK_FMU_TARGET_DIR": str(target)})
@@ -109,13 +113,9 @@ def test_archive_is_reproducible(fmu_path, tmp_path):
             assert "Compiling nalgebra" in result.stderr, result.stderr[-3000:]
             archives.append([(target / archive).read_bytes() for archive in ARCHIVES])
     finally:
-        for name in ("first", "second"):
+        for name in builds:
             shutil.rmtree(tmp_path / name, ignore_errors=True)
     first, second = archives
     for archive, a, b in zip(ARCHIVES, first, second):
-        assert a == b, f"two clean builds gave different {archive}"
-    # And the FMUs under test are those archives, if they were built from this tree.
-    if pathlib.Path(fmu_path).resolve() == (ROOT / "target/fmu/Hexacopter.fmu").resolve():
-        for archive, built in zip(ARCHIVES, first):
-            assert (ROOT / "target" / archive).read_bytes() == built, \
-                f"target/{archive} is not what a clean build gives"
+        assert a == b, f"two builds gave different {archive} (the first: " + \
+            ("target/, the FMUs under test)" if under_test_here else "a build from nothing)")

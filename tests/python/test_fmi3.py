@@ -22,7 +22,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from conftest import ROOT
+from conftest import LICENSE_FILES, ROOT
 from scenario_runs import ME_COMPARED, ME_TOLERANCE, OUTPUTS, assert_within, at_cs_times, load, run, \
     run_model_exchange
 
@@ -161,7 +161,7 @@ def test_the_fmi3_archive_holds_the_fmi2_library(twins, name):
     documentation are the FMI 2.0 archive's, byte for byte."""
     fmi2, fmi3 = (zipfile.ZipFile(path) for path in twins[name])
     library = f"binaries/x86_64-linux/{name}.so"
-    assert set(fmi3.namelist()) == {"modelDescription.xml", library, "documentation/index.html"}
+    assert set(fmi3.namelist()) == {"modelDescription.xml", library, "documentation/index.html", *LICENSE_FILES}
     assert fmi3.read(library) == fmi2.read(f"binaries/linux64/{name}.so")
     html = fmi3.read("documentation/index.html")
     assert html == fmi2.read("documentation/index.html")

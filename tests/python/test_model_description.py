@@ -7,7 +7,7 @@ import zipfile
 
 from fmpy.validation import validate_fmu
 
-from conftest import OFFICIAL, require
+from conftest import LICENSE_FILES, OFFICIAL, require
 
 # The contract of docs/interface.md: name -> (causality, unit, display unit).
 CONTRACT = {
@@ -109,7 +109,8 @@ def test_exports_exactly_the_fmi_functions(unzipped):
 
 def test_archive_layout(fmu_path):
     names = set(zipfile.ZipFile(fmu_path).namelist())
-    assert names == {"modelDescription.xml", "binaries/linux64/Hexacopter.so", "documentation/index.html"}
+    assert names == {"modelDescription.xml", "binaries/linux64/Hexacopter.so", "documentation/index.html",
+                     *LICENSE_FILES}
     html = zipfile.ZipFile(fmu_path).read("documentation/index.html").decode()
     for word in ("motor_speed_cmd[1]", "rad/s", "Frames", "(19)"):
         assert word in html

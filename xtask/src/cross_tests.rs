@@ -38,7 +38,7 @@ pub fn unit_tests(venv_bin: &Path) -> Result<(), String> {
         let target_dir = root()
             .join("target/cross-tests")
             .join(route_dir.file_name().expect("a route's folder has a name"));
-        let mut command = platforms::cargo_command(platform, route, "test", &target_dir, venv_bin);
+        let mut command = platforms::cargo_command(&[platform], route, "test", &target_dir, venv_bin);
         command
             .args(["--package", "hexacopter-core", "--lib"])
             // Unoptimized and without debug information: building the

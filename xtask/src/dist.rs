@@ -57,21 +57,23 @@ pub fn dist() -> Result<PathBuf, String> {
     let venv_bin = python::venv_bin()?;
     let routes: Vec<(&Platform, Route)> = PLATFORMS.iter().map(|p| (p, platforms::route(p))).collect();
     ensure_tools(&routes)?;
-    for (platform, route) in &routes {
-        println!(
-            "dist: {} ({}, {}): {}",
-            platform.triple,
-            platform.fmi2_folder,
-            platform.fmi3_folder,
-            route.describe()
-        );
-        if platform.linker == Linker::Zig {
-            println!("dist: {} links with zig through cargo-zigbuild", platform.triple);
+    for (route, group) in platforms::groups(&routes) {
+        for platform in &group {
+            println!(
+                "dist: {} ({}, {}): {}",
+                platform.triple,
+                platform.fmi2_folder,
+                platform.fmi3_folder,
+                route.describe()
+            );
+            if platform.linker == Linker::Zig {
+                println!("dist: {} links with zig through cargo-zigbuild", platform.triple);
+            }
         }
         run(&mut platforms::build_command(
-            platform,
-            *route,
-            &build_dir(*route),
+            &group,
+            route,
+            &build_dir(route),
             &venv_bin,
         ))?;
     }

@@ -16,7 +16,7 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
 use crate::platforms::{Platform, HOST};
-use crate::{cargo, documentation, header, root, run};
+use crate::{cargo, documentation, header, licenses, root, run};
 
 /// Set to a directory, the library is built there (`--target-dir`) and the
 /// FMU written to its `fmu/`, instead of `target/`: the reproducibility test
@@ -147,6 +147,7 @@ fn package<M: FmuModel>(
         .iter()
         .map(|platform| Ok((*platform, library(platform, fmu.lib_name)?)))
         .collect::<Result<Vec<_>, String>>()?;
+    let licenses = licenses::files(fmu.package, platforms)?;
     let fmi2 = out_dir.join(format!("{identifier}.fmu"));
     let fmi3 = fmi3_dir(out_dir).join(format!("{identifier}.fmu"));
     // The binaries' folders are each version's platform names: FMI 2.0's
@@ -167,22 +168,35 @@ fn package<M: FmuModel>(
         &model_description_xml::<M>(),
         &named(|p| p.fmi2_folder),
         html,
+        &licenses,
     )?;
     write_archive(
         &fmi3,
         &model_description_xml_fmi3::<M>(),
         &named(|p| p.fmi3_folder),
         html,
+        &licenses,
     )?;
     Ok((fmi2, fmi3))
 }
 
 /// Writes one archive: the model description, the binaries (path in the
-/// archive, bytes), the documentation.
-fn write_archive(path: &Path, xml: &str, binaries: &[(String, &[u8])], html: &str) -> Result<(), String> {
+/// archive, bytes), the documentation, the licenses (path, bytes).
+fn write_archive(
+    path: &Path,
+    xml: &str,
+    binaries: &[(String, &[u8])],
+    html: &str,
+    licenses: &[(String, Vec<u8>)],
+) -> Result<(), String> {
     let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
     entries.extend(binaries.iter().cloned());
     entries.push(("documentation/index.html".into(), html.as_bytes()));
+    entries.extend(
+        licenses
+            .iter()
+            .map(|(name, bytes)| (name.clone(), bytes.as_slice())),
+    );
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }

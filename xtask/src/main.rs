@@ -8,10 +8,12 @@
 //!   `simulate closed_loop [--master NAME]`: the coupled system through a master
 //! - `sweep studies/NAME.toml`: a Monte Carlo study on Dask, of a scenario or
 //!   of a coupled system (docs/studies.md)
-//! - `test`: every test (Rust, then the FMUs through fmpy, libcosimpy, ecos,
+//! - `test`: every test (Rust and the API docs, then the FMUs through fmpy, libcosimpy, ecos,
 //!   fmu-manipulation-toolbox, Dask, C and valgrind)
 //! - `cross-test`: the core crate's unit tests built for win64 and aarch64
 //!   Linux and run under Wine and QEMU (a part of `test`)
+//! - `side-tests`: what `test` runs beside the Python tests: the API docs
+//!   (`cargo doc`, private items too, warnings as errors), then `cross-test`
 //! - `bench [--baseline LIB XML]`: the benchmarks and the C baseline
 
 #![forbid(unsafe_code)]
@@ -21,6 +23,7 @@ mod dist;
 mod documentation;
 mod fmu;
 mod header;
+mod licenses;
 mod platforms;
 mod python;
 mod ssp;
@@ -42,8 +45,9 @@ fn main() -> ExitCode {
         Some("sweep") => sweep(&args[1..]),
         Some("test") => test(),
         Some("cross-test") => python::venv_bin().and_then(|bin| cross_tests::unit_tests(&bin)),
+        Some("side-tests") => side_tests(),
         Some("bench") => bench(&args[1..]),
-        _ => Err("usage: cargo xtask fmu | dist | simulate [scenario] [--airframe NAME] | simulate closed_loop [--master NAME] | sweep STUDY | test | cross-test | bench [--baseline LIB XML]".to_string()),
+        _ => Err("usage: cargo xtask fmu | dist | simulate [scenario] [--airframe NAME] | simulate closed_loop [--master NAME] | sweep STUDY | test | cross-test | side-tests | bench [--baseline LIB XML]".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -54,12 +58,28 @@ fn main() -> ExitCode {
     }
 }
 
-/// The workspace root.
+/// The workspace root, found when the xtask runs (a checkout that was copied
+/// or moved with its `target/` must not build into the original, which a
+/// path compiled in would name): the parent of the xtask's manifest folder,
+/// which `cargo run` (the `cargo xtask` alias) names in `CARGO_MANIFEST_DIR`,
+/// or else the nearest folder above the current one that holds the workspace.
 pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("xtask lives in the workspace")
-        .to_path_buf()
+    let manifest_dir = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from);
+    let current = std::env::current_dir().unwrap_or_default();
+    find_root(manifest_dir.as_deref(), &current)
+        .expect("cargo xtask runs inside the workspace (no xtask/Cargo.toml above the current folder)")
+}
+
+/// The workspace of `manifest_dir` (the xtask's own folder) if it is one,
+/// else the first of `current` and its ancestors with `xtask/Cargo.toml`
+/// beside a `Cargo.toml`.
+fn find_root(manifest_dir: Option<&Path>, current: &Path) -> Option<PathBuf> {
+    let is_root = |dir: &Path| dir.join("Cargo.toml").is_file() && dir.join("xtask/Cargo.toml").is_file();
+    manifest_dir
+        .and_then(Path::parent)
+        .filter(|dir| is_root(dir))
+        .or_else(|| current.ancestors().find(|dir| is_root(dir)))
+        .map(Path::to_path_buf)
 }
 
 /// Runs a command in the workspace root; fails unless it succeeds.
@@ -143,16 +163,16 @@ fn test() -> Result<(), String> {
     run(cargo().args(["test", "--workspace"]))?;
     let fmu = fmu::build()?;
     let dist = dist::dist()?;
-    let cross_log = root().join("target/cross-test.log");
+    let cross_log = root().join("target/side-tests.log");
     let log = std::fs::File::create(&cross_log).map_err(|e| format!("{}: {e}", cross_log.display()))?;
     let stderr = log.try_clone().map_err(|e| e.to_string())?;
     let executable = std::env::current_exe().map_err(|e| e.to_string())?;
     println!(
-        "xtask: the core unit tests for win64 and aarch64 run beside the Python tests, into {}",
+        "xtask: the API docs and the core unit tests for win64 and aarch64 run beside the Python tests, into {}",
         cross_log.display()
     );
     let mut cross = Command::new(executable)
-        .arg("cross-test")
+        .arg("side-tests")
         .current_dir(root())
         .stdout(log)
         .stderr(stderr)
@@ -166,7 +186,7 @@ fn test() -> Result<(), String> {
         .arg(&dist));
     let cross_status = cross.wait().map_err(|e| e.to_string())?;
     let cross_output = std::fs::read_to_string(&cross_log).map_err(|e| e.to_string())?;
-    println!("\n--- cargo xtask cross-test ({}) ---", cross_log.display());
+    println!("\n--- cargo xtask side-tests ({}) ---", cross_log.display());
     for line in cross_output
         .lines()
         .filter(|l| !l.trim_start().starts_with("Compiling"))
@@ -178,9 +198,24 @@ fn test() -> Result<(), String> {
         Ok(())
     } else {
         Err(format!(
-            "cargo xtask cross-test failed ({cross_status}): see above"
+            "cargo xtask side-tests failed ({cross_status}): see above"
         ))
     }
+}
+
+/// The tests `test` runs beside the Python tests, which leave the second core
+/// mostly idle: the API documentation of every crate, private items too,
+/// must build without a warning; then the cross unit tests.
+fn side_tests() -> Result<(), String> {
+    // In a target directory of its own, so that no cargo the Python tests
+    // run waits for its lock.
+    run(cargo()
+        .args(["doc", "--workspace", "--no-deps", "--document-private-items"])
+        .arg("--target-dir")
+        .arg(root().join("target/side-tests"))
+        .env("RUSTDOCFLAGS", "-D warnings"))?;
+    println!("test: the API docs build without a warning");
+    cross_tests::unit_tests(&python::venv_bin()?)
 }
 
 /// The fmi2DoStep cases of `benches/c/fmu_step.c`, with what they are.
@@ -409,7 +444,7 @@ fn criterion_estimate_ns(name: &str) -> Result<f64, String> {
 
 /// Instructions per fmi2DoStep of `case` (those executed inside fmi2DoStep,
 /// callgrind --toggle-collect, divided by the steps); the profile is kept in
-/// target/callgrind/<label>.<case>.out.
+/// `target/callgrind/<label>.<case>.out`.
 fn instructions_per_step(library: &Path, xml: &Path, case: &str, label: &str) -> Result<f64, String> {
     let dir = root().join("target/callgrind");
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
@@ -449,4 +484,38 @@ fn instructions_per_step(library: &Path, xml: &Path, case: &str, label: &str) ->
     let per_step = ir / CALLGRIND_STEPS as f64;
     println!("callgrind, {label} library, {case}: {per_step:.0} instructions per fmi2DoStep of 1 ms");
     Ok(per_step)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::find_root;
+    use std::path::Path;
+
+    /// A fake workspace: `Cargo.toml` and `xtask/Cargo.toml` under a fresh folder.
+    fn workspace(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("xtask-root-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("xtask/src")).unwrap();
+        std::fs::write(dir.join("Cargo.toml"), "[workspace]\n").unwrap();
+        std::fs::write(dir.join("xtask/Cargo.toml"), "[package]\n").unwrap();
+        dir
+    }
+
+    #[test]
+    fn the_root_is_the_checkout_cargo_runs_in_not_the_one_compiled_in() {
+        let copy = workspace("copy");
+        // The manifest folder cargo names at run time wins over anything else.
+        assert_eq!(
+            find_root(Some(&copy.join("xtask")), Path::new("/")),
+            Some(copy.clone())
+        );
+        // Without it, the folders above the current one are searched.
+        assert_eq!(find_root(None, &copy.join("xtask/src")), Some(copy.clone()));
+        // A manifest folder that is no workspace's is not taken.
+        assert_eq!(
+            find_root(Some(Path::new("/nonexistent/xtask")), &copy),
+            Some(copy.clone())
+        );
+        assert_eq!(find_root(None, Path::new("/")), None);
+        std::fs::remove_dir_all(copy).unwrap();
+    }
 }

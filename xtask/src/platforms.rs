@@ -184,16 +184,21 @@ pub fn route(platform: &Platform) -> Route {
     }
 }
 
-/// A cargo command (`build`, `test`) for `platform` by `route`, into
+/// A cargo command (`build`, `test`) for `platforms` by `route`, into
 /// `target_dir` (one per route: the two compilers must not share one), with
-/// the platform's linker; `venv_bin` holds cargo-zigbuild and zig.
+/// each platform's linker; `venv_bin` holds cargo-zigbuild and zig. The
+/// platforms of one command share a route and a kind of linker
+/// ([`groups`]): one cargo builds them side by side, so that one target's
+/// single-threaded steps (a crate of one codegen unit, fat LTO) overlap the
+/// other's.
 pub fn cargo_command(
-    platform: &Platform,
+    platforms: &[&Platform],
     route: Route,
     subcommand: &str,
     target_dir: &Path,
     venv_bin: &Path,
 ) -> Command {
+    let zig = platforms.iter().any(|p| p.linker == Linker::Zig);
     let mut command = match route {
         Route::Installed => crate::cargo(),
         Route::BuildStd => {
@@ -202,7 +207,7 @@ pub fn cargo_command(
             c
         }
     };
-    if platform.linker == Linker::Zig {
+    if zig {
         // cargo-zigbuild runs the cargo it is given and links with the zig of
         // `python -m ziglang` (both in the project's .venv).
         let cargo = command.get_program().to_owned();
@@ -226,39 +231,56 @@ pub fn cargo_command(
     } else {
         command.arg(subcommand);
     }
-    command
-        .args(["--target", platform.triple])
-        .arg("--target-dir")
-        .arg(target_dir);
-    if let Linker::Gcc(gcc) = platform.linker {
-        command.env(platform.cargo_variable("LINKER"), gcc);
+    for platform in platforms {
+        command.args(["--target", platform.triple]);
+        if let Linker::Gcc(gcc) = platform.linker {
+            command.env(platform.cargo_variable("LINKER"), gcc);
+        }
     }
+    command.arg("--target-dir").arg(target_dir);
     if route == Route::BuildStd {
         command.arg("-Zbuild-std=std,panic_unwind");
     }
     command
 }
 
-/// The release build of the FMU libraries for `platform`, stripped: the
-/// exported FMI functions stay (they are dynamic symbols), the local symbol
-/// tables go. Where zig links (macOS), rustc does two things that Apple's
-/// linker would: zig ignores the exported-symbols list rustc gives a macOS
-/// linker, so every Rust symbol would be exported (2,117 of the
-/// hexacopter's, measured) unless rustc hides them
+/// The platforms in groups that one cargo command builds together: the same
+/// route and the same kind of linker (cargo-zigbuild drives a whole command).
+pub fn groups<'a>(routes: &[(&'a Platform, Route)]) -> Vec<(Route, Vec<&'a Platform>)> {
+    let mut groups: Vec<(Route, Vec<&Platform>)> = Vec::new();
+    for &(platform, route) in routes {
+        let zig = platform.linker == Linker::Zig;
+        match groups
+            .iter_mut()
+            .find(|(r, members)| *r == route && (members[0].linker == Linker::Zig) == zig)
+        {
+            Some((_, members)) => members.push(platform),
+            None => groups.push((route, vec![platform])),
+        }
+    }
+    groups
+}
+
+/// The release build of the FMU libraries for `platforms` (one of
+/// [`groups`]), stripped: the exported FMI functions stay (they are dynamic
+/// symbols), the local symbol tables go. Where zig links (macOS), rustc does
+/// two things that Apple's linker would: zig ignores the exported-symbols
+/// list rustc gives a macOS linker, so every Rust symbol would be exported
+/// (2,117 of the hexacopter's, measured) unless rustc hides them
 /// (`-Zdefault-visibility=hidden`: the library then exports the 119 FMI
 /// functions and the few symbols of zig's linker and compiler runtime);
 /// and the install name would be the path of the build, unless rustc gives
 /// `@rpath/lib<name>.dylib` (`-Zosx-rpath-install-name`). Both are unstable
 /// options, allowed by `RUSTC_BOOTSTRAP=1`.
-pub fn build_command(platform: &Platform, route: Route, target_dir: &Path, venv_bin: &Path) -> Command {
-    let mut command = cargo_command(platform, route, "build", target_dir, venv_bin);
+pub fn build_command(platforms: &[&Platform], route: Route, target_dir: &Path, venv_bin: &Path) -> Command {
+    let mut command = cargo_command(platforms, route, "build", target_dir, venv_bin);
     command
         .args(["--release", "--lib"])
         .env("CARGO_PROFILE_RELEASE_STRIP", "symbols");
     for fmu in &crate::fmu::CRATES {
         command.args(["--package", fmu.package]);
     }
-    if platform.linker == Linker::Zig {
+    for platform in platforms.iter().filter(|p| p.linker == Linker::Zig) {
         command.env("RUSTC_BOOTSTRAP", "1").env(
             platform.cargo_variable("RUSTFLAGS"),
             "-Zdefault-visibility=hidden -Zosx-rpath-install-name",

@@ -19,7 +19,7 @@ pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T
     Ok(std::slice::from_raw_parts(ptr, n))
 }
 
-/// Mutable counterpart of [`slice`].
+/// Mutable counterpart of [`slice()`].
 ///
 /// # Safety
 /// A non-null `ptr` must point to `n` valid, writable elements.

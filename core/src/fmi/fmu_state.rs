@@ -28,6 +28,10 @@
 //! Reading checks, in this order, the magic, the version, the lengths, the
 //! checksum, the GUID, the payload's decoding (all of it, nothing left over)
 //! and finally the decoded values; each failure is an error naming its cause.
+//! The values checked include everything a later call loops over or divides
+//! by (the sample clocks, the integration step), so that bytes crafted to
+//! pass the checksum cannot make a step run for ever; a clock left behind the
+//! time is caught up by the next step (`SampleClock::skip_missed`).
 
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};

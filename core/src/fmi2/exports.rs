@@ -1,5 +1,5 @@
 //! The 44 exported `fmi2*` functions, written once for every FMU of the
-//! workspace: [`export_fmi2!`] gives a model's cdylib its exports, each a
+//! workspace: [`export_fmi2!`](crate::export_fmi2!) gives a model's cdylib its exports, each a
 //! one-line call of the shared, generic implementation in [`super::ffi`].
 //!
 //! A library crate must not export FMI symbols by itself: every cdylib that

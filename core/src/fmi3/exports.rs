@@ -1,5 +1,5 @@
 //! The exported `fmi3*` functions, written once for every FMU of the
-//! workspace: [`export_fmi3!`] gives a model's cdylib its exports, each a
+//! workspace: [`export_fmi3!`](crate::export_fmi3!) gives a model's cdylib its exports, each a
 //! one-line call of the shared, generic implementation in [`super::ffi`],
 //! in the order of `fmi3FunctionTypes.h`. As for FMI 2.0 (see
 //! `crate::fmi2::exports`), this crate exports nothing itself, and

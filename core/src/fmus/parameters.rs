@@ -8,6 +8,9 @@ use crate::control::{ControlMode, Gains, Setpoints};
 use crate::simulator::Parameters;
 use crate::variables::Variable;
 
+/// The shortest controller sample period (s) the FMUs accept.
+pub const CONTROL_PERIOD_MIN: f64 = 1e-5;
+
 /// A model whose parameters are a [`Parameters`].
 pub trait Configured: Sized + 'static {
     /// The parameters.
@@ -174,7 +177,7 @@ pub fn controller_parameters<M: Configured>(
             "Controller sample period",
             control_period
         )
-        .range(1e-5, 1.0)
+        .range(CONTROL_PERIOD_MIN, 1.0)
         .display("ms"),
         param!(
             "tilt_max",

@@ -130,6 +130,7 @@ impl Controller {
     pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
         let end = time + h;
         check_step(h, end, self.clock.count_in(h), std::iter::once(&self.clock))?;
+        self.clock.skip_missed(time);
         while self.clock.next_time() < end - self.clock.tolerance() {
             if self.params.fault_detection {
                 self.pid.set_rotor_health(&self.health);
@@ -167,6 +168,8 @@ impl SerializableModel for Controller {
         if !self.time.is_finite() {
             return Err(format!("time {} is not finite", self.time));
         }
+        self.clock
+            .check("controller", crate::fmus::parameters::CONTROL_PERIOD_MIN)?;
         self.params
             .airframe
             .validate()

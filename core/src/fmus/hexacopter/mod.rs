@@ -4,11 +4,13 @@
 mod table;
 
 use crate::fmi2::fmu_state::SerializableModel;
+use crate::fmus::parameters::CONTROL_PERIOD_MIN;
 use crate::fmus::{NO_EARLY_RETURN, NO_EARLY_RETURN_AFTER_UPDATE, NO_INTERMEDIATE_UPDATE};
 use crate::simulator::Simulator;
 use crate::variables::{
     flag, max_output_derivative_order, Capability, DefaultExperiment, FmuInfo, Interfaces,
 };
+use table::INTEGRATOR_STEP_MIN;
 
 pub use table::{MODEL_IDENTIFIER, ROTOR_COMMANDS};
 
@@ -151,6 +153,7 @@ impl SerializableModel for Simulator {
         if !time.is_finite() {
             return Err(format!("time {time} is not finite"));
         }
+        self.check_clocks(CONTROL_PERIOD_MIN)?;
         // The rigid-body state is not checked: a state the FMU wrote must load
         // again, even one whose motion overflowed; the checksum guards the bytes.
         let plant = self.plant();
@@ -158,9 +161,12 @@ impl SerializableModel for Simulator {
             .airframe()
             .validate()
             .map_err(|e| format!("the plant's airframe is invalid: {e}"))?;
+        // Every step takes h / max_step sub-steps.
         let max_step = plant.max_step();
-        if !(max_step.is_finite() && max_step > 0.0) {
-            return Err(format!("the plant's integration step {max_step} is not positive"));
+        if !(max_step.is_finite() && max_step >= INTEGRATOR_STEP_MIN) {
+            return Err(format!(
+                "the plant's integration step {max_step} is not finite and >= {INTEGRATOR_STEP_MIN:e}"
+            ));
         }
         // The rotor states may be below 0 where a Model Exchange integrator
         // put them (fmi2SetContinuousStates takes any finite state): they

@@ -10,6 +10,9 @@ use crate::variables::{FmuInfo, FmuModel, Notice, Slot, Variable};
 /// The FMU's modelIdentifier: the name of its shared library.
 pub const MODEL_IDENTIFIER: &str = "Hexacopter";
 
+/// The shortest internal RK4 step (s) the FMU accepts.
+pub const INTEGRATOR_STEP_MIN: f64 = 1e-6;
+
 type S = Simulator;
 type V = Variable<S>;
 
@@ -617,7 +620,7 @@ fn initial_pose_and_solver() -> Vec<V> {
             "Largest internal RK4 step; communication steps are split into sub-steps no longer than this",
             max_step
         )
-        .range(1e-6, 0.1)
+        .range(INTEGRATOR_STEP_MIN, 0.1)
         .display("ms"),
         V::boolean_parameter(
             "ground_contact",

@@ -190,6 +190,7 @@ impl WindField {
     pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
         let end = time + h;
         check_step(h, end, self.clock.count_in(h), std::iter::once(&self.clock))?;
+        self.clock.skip_missed(time);
         if self.params.turbulence_w20 != 0.0 {
             let (_, tau) = self.scales();
             while self.clock.is_due(end) {
@@ -233,6 +234,7 @@ impl SerializableModel for WindField {
         if !self.time.is_finite() {
             return Err(format!("time {} is not finite", self.time));
         }
+        self.clock.check("turbulence", table::TURBULENCE_PERIOD_MIN)?;
         self.check()
     }
 }

@@ -8,6 +8,9 @@ use crate::variables::{FmuInfo, FmuModel, Notice, Variable};
 /// The wind FMU's modelIdentifier: the name of its shared library.
 pub const MODEL_IDENTIFIER: &str = "Wind";
 
+/// The shortest turbulence sample period (s) the FMU accepts.
+pub const TURBULENCE_PERIOD_MIN: f64 = 1e-5;
+
 type W = WindField;
 type V = Variable<W>;
 
@@ -92,7 +95,7 @@ fn variables() -> Vec<V> {
         )
         .at_least(0.0),
         param!("turbulence_period", 407, "s", "Sample period of the turbulence", turbulence_period)
-            .range(1e-5, 1.0)
+            .range(TURBULENCE_PERIOD_MIN, 1.0)
             .display("ms"),
         param!(
             "turbulence_airspeed_min",
