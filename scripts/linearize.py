@@ -1,15 +1,15 @@
 """Extracts the hover linearization dx/dt = A x + B u of the hexacopter FMU
 through fmpy and fmi2GetDirectionalDerivative (exact, no finite differences).
 
-    python scripts/linearize.py target/fmu/Hexacopter.fmu
+    .venv/bin/python scripts/linearize.py target/fmu/Hexacopter.fmu
 
 x: the 19 states (x, y, z, vx, vy, vz, q0..q3, p, q, r, motor_state[1..6]); u: the six rotor
 speed commands (rad/s). The FMU is a Model Exchange instance in control_mode 0,
 hovering at z = 10 m with every rotor at sqrt(m g / (6 C_T)).
 """
 
+import argparse
 import shutil
-import sys
 import tempfile
 
 import numpy as np
@@ -54,10 +54,18 @@ def hover_linearization(fmu_path):
     return A, B, states, inputs
 
 
-if __name__ == "__main__":
-    A, B, states, inputs = hover_linearization(sys.argv[1] if len(sys.argv) > 1 else "target/fmu/Hexacopter.fmu")
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("fmu", nargs="?", default="target/fmu/Hexacopter.fmu",
+                        help="the FMI 2.0 hexacopter FMU (default: target/fmu/Hexacopter.fmu)")
+    args = parser.parse_args()
+    A, B, states, inputs = hover_linearization(args.fmu)
     np.set_printoptions(precision=4, suppress=True, linewidth=160)
     print("states:", ", ".join(states))
     print("A =\n", A)
     print("inputs:", ", ".join(inputs))
     print("B =\n", B)
+
+
+if __name__ == "__main__":
+    main()

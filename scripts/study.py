@@ -60,7 +60,7 @@ from scenario import airframe, load  # noqa: E402
 
 RECORDED = ["x", "y", "z", "roll", "pitch", "yaw"]
 METRICS = ["final_position_error", "max_error_after_event", "max_tilt", "settling_time", "min_altitude",
-           "heading_drift", "crashed", "success"]
+           "heading_drift", "error_counted_from", "max_counted_error", "crashed", "success"]
 
 
 @dataclass
@@ -78,6 +78,9 @@ class Study:
     radius: float
     settle_radius: float
     system: str | None = None  # the path of the SSP flown, or None for a scenario study
+    # From when the position error counts for `success`: "arrival", "event", a time (s), or None for the
+    # default, "event" in a flight with an event and "arrival" in one without.
+    error_from: str | float | None = None
 
 
 KINDS = {"scale", "parameter", "wind_speed", "wind_direction", "lost_rotor", "loss_time"}
@@ -106,6 +109,33 @@ def check_samples(path, samples):
             raise ValueError(f"{path}: sample {name}: missing {', '.join(missing)}")
 
 
+METRIC_KEYS = {"radius", "settle_radius", "error_from"}
+ERROR_FROM = ("arrival", "event")
+
+
+def check_metrics(path, metrics, stop_time):
+    """The [metrics] table's keys and values, so that a mistyped one fails at
+    once rather than silently counting the error from elsewhere; returns
+    `error_from` as a string, a float or None (the default)."""
+    unknown = sorted(set(metrics) - METRIC_KEYS)
+    if unknown:
+        raise ValueError(f"{path}: [metrics]: unknown key {', '.join(map(repr, unknown))}; "
+                         f"the keys are {', '.join(sorted(METRIC_KEYS))}")
+    for key in ("radius", "settle_radius"):
+        value = metrics.get(key, 1.0)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 < value < math.inf:
+            raise ValueError(f"{path}: [metrics] {key} = {value!r}: give a distance in m, > 0")
+    error_from = metrics.get("error_from")
+    if error_from is None or error_from in ERROR_FROM:
+        return error_from
+    # bool is an int to Python, but `error_from = true` is no time.
+    if not isinstance(error_from, bool) and isinstance(error_from, (int, float)) and 0.0 <= error_from < stop_time:
+        return float(error_from)
+    raise ValueError(f"{path}: [metrics] error_from = {error_from!r}: give \"arrival\" (from the first time within "
+                     f"`radius` of the set point), \"event\" (from the rotor loss; the whole flight without one) or "
+                     f"a time in s, at least 0 and before stop_time ({stop_time:g} s)")
+
+
 def load_study(path):
     data = tomllib.loads(pathlib.Path(path).read_text())
     metrics = data.get("metrics", {})
@@ -124,11 +154,13 @@ def load_study(path):
         raise ValueError(f"{path}: a scenario study gives `stop_time` and `communication_step`")
     samples = data.get("samples", {})
     check_samples(path, samples)
+    error_from = check_metrics(path, metrics, float(stop_time))
     return Study(name=data["name"], title=data["title"], scenario=data.get("scenario"), airframe=data.get("airframe"),
                  runs=int(data["runs"]), seed=int(data["seed"]), batch=int(data.get("batch", 20)),
                  stop_time=float(stop_time), step=float(step),
                  samples=samples, radius=float(metrics.get("radius", 1.0)),
-                 settle_radius=float(metrics.get("settle_radius", 0.1)), system=str(system) if system else None)
+                 settle_radius=float(metrics.get("settle_radius", 0.1)), system=str(system) if system else None,
+                 error_from=error_from)
 
 
 def draw(study, index):
@@ -151,7 +183,8 @@ def draw(study, index):
 
 
 def flight_plan(study, values, nominal):
-    """Start values and time-stamped input changes of one flight."""
+    """Start values, time-stamped input changes and the event time (that of
+    the last rotor-health change, None without one) of one flight."""
     scenario = load(study.scenario, airframe=study.airframe)
     parameters = dict(scenario.parameters)
     kinds = {study.samples[n]["kind"]: n for n in study.samples}
@@ -167,7 +200,7 @@ def flight_plan(study, values, nominal):
         rotor = int(values[kinds["lost_rotor"]]) if "lost_rotor" in kinds else 1
         at = float(values[kinds["loss_time"]]) if "loss_time" in kinds else 15.0
         events.append({"time": at, f"rotor_health[{rotor}]": 0.0})
-    event_time = max((r["time"] for r in events if any(k.startswith("rotor_health") for k in r)), default=0.0)
+    event_time = max((r["time"] for r in events if any(k.startswith("rotor_health") for k in r)), default=None)
     if "wind_speed" in kinds:
         speed = values[kinds["wind_speed"]]
         direction = values.get(kinds.get("wind_direction"), 0.0)
@@ -226,10 +259,28 @@ def _set(slave, variables, name, value):
         slave.setBoolean([v.valueReference], [bool(value)])
 
 
+def error_counted_from(study, t, d, event_time):
+    """The time from which the position error counts for `success` (s):
+    the study's `error_from`, by default the event in a flight that has one
+    (what a rotor-loss study asks: is the position held after the loss?) and
+    the first arrival within `radius` in a flight without (what an approach
+    asks: does it get there and stay?); inf for a flight that never arrives."""
+    mode = study.error_from if study.error_from is not None else ("arrival" if event_time is None else "event")
+    if mode == "event":
+        return float(event_time or 0.0)
+    if mode == "arrival":
+        arrived = np.nonzero(d <= study.radius)[0]
+        return float(t[arrived[0]]) if len(arrived) else math.inf
+    return mode
+
+
 def metrics(study, t, r, event_time, target):
-    """The metrics of one flight from its recorded outputs."""
+    """The metrics of one flight from its recorded outputs; `event_time` is
+    None in a flight without an event."""
     d = np.sqrt((r["x"] - target[0]) ** 2 + (r["y"] - target[1]) ** 2 + (r["z"] - target[2]) ** 2)
-    after = t >= event_time
+    counted_from = error_counted_from(study, t, d, event_time)
+    counted = t >= counted_from
+    after = t >= (event_time or 0.0)
     tilt = np.degrees(np.arccos(np.clip(np.cos(r["roll"]) * np.cos(r["pitch"]), -1, 1)))
     airborne = t >= 5.0
     unsettled = np.nonzero(d > study.settle_radius)[0]
@@ -245,9 +296,12 @@ def metrics(study, t, r, event_time, target):
         "settling_time": settling,
         "min_altitude": float(np.min(r["z"][airborne])),
         "heading_drift": float(np.degrees(np.max(np.abs(yaw - yaw[0])))) if len(yaw) else 0.0,
+        "error_counted_from": counted_from,
+        # A flight that never arrives has no counted error within any radius.
+        "max_counted_error": float(np.max(d[counted])) if counted.any() else math.inf,
         "crashed": crashed,
     }
-    out["success"] = bool(not crashed and out["max_error_after_event"] <= study.radius)
+    out["success"] = bool(not crashed and out["max_counted_error"] <= study.radius)
     return out
 
 
@@ -285,8 +339,8 @@ def _logged(study, fmu_path):
 
 def simulate_scenario(study, fmu_path, values):
     """One flight of the scenario with the drawn `values`: the times, the
-    `RECORDED` outputs after each step (one row a step), the event time, the
-    set point and the seconds spent in FMI calls."""
+    `RECORDED` outputs after each step (one row a step), the event time (None
+    without an event), the set point and the seconds spent in FMI calls."""
     slave, variables, nominal, log = _slave(fmu_path)
     log.clear()
     parameters, events, event_time = flight_plan(study, values, nominal)
@@ -414,7 +468,8 @@ def _having(system, variable):
 def system_plan(study, values, system):
     """Start values of each component (the SSD's bindings, then the drawn
     values), time-stamped input changes as (time, component, variable,
-    value), the event time and the position set point of the controller."""
+    value), the event time (None without a loss) and the position set point
+    of the controller."""
     parameters = {c: dict(u.bindings) for c, u in system.components.items()}
     kinds = {study.samples[n]["kind"]: n for n in study.samples}
     for name, s in study.samples.items():
@@ -431,7 +486,7 @@ def system_plan(study, values, system):
                 raise ValueError(f"sample {kinds[kind]}: no component of the system has {variable}")
             for c in _having(system, variable):
                 parameters[c][variable] = values[kinds[kind]]
-    events, event_time = [], 0.0
+    events, event_time = [], None
     if "lost_rotor" in kinds or "loss_time" in kinds:
         rotor = int(values[kinds["lost_rotor"]]) if "lost_rotor" in kinds else 1
         event_time = float(values[kinds["loss_time"]]) if "loss_time" in kinds else 15.0
@@ -656,8 +711,9 @@ def main():
                               runs=args.runs, fresh=args.fresh)
     success = np.array(table.column("success").to_pylist())
     failed = sum(s != "ok" for s in table.column("status").to_pylist())
-    flights = timing["flights"]
-    print(f"{len(table)} flights ({flights} run now on {timing['workers']} workers in {timing['wall_seconds']:.1f} s: "
+    flights, workers = timing["flights"], timing["workers"]
+    print(f"{len(table)} flights ({flights} run now on {workers} worker{'' if workers == 1 else 's'} in "
+          f"{timing['wall_seconds']:.1f} s: "
           f"{flights / max(timing['wall_seconds'], 1e-9):.1f} flights/s); held within the radius: "
           f"{100 * success.mean():.1f} %; failed runs: {failed}")
 

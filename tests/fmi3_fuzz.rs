@@ -38,7 +38,7 @@
 //! fmi3Error logs a message of status fmi3Error (unless the importer switched
 //! logStatusError off), every message starts with the function's name
 //! ("fmi3Xxx: "), its category matches its status, and nothing but errors is
-//! logged in a category that is switched off (`KNOWN` L1). It also checks that
+//! logged in a category that is switched off (2.2.3). It also checks that
 //! the FMU's state and time agree with the model, that values set are read
 //! back bit for bit, that a restored FMU state restores the state and time,
 //! and that serialized bytes deserialize again.
@@ -147,14 +147,6 @@ const KNOWN: &[(&str, &str)] = &[
          fmi3GetClock(n = 0) in Instantiated); the standard allows fmi3Get/SetClock in Event Mode only, \
          fmi3GetInterval*/fmi3SetInterval* in Initialization and Event Mode, fmi3Get/SetShift* in Initialization \
          Mode (2.2.9, 2.3): expected fmi3Error. (With value references, every call is refused: no clocks.)",
-    ),
-    (
-        "L1",
-        "fmi3InstantiateModelExchange/CoSimulation with loggingOn = false, then a call that returns fmi3Warning \
-         (e.g. fmi3ExitInitializationMode after fmi3SetFloat64(Jzz, 0.2924): 'exceeds ...'): the FMU calls \
-         logMessage with status fmi3Warning in category logStatusWarning, which the importer did not enable; the \
-         standard (2.2.3): 'If loggingOn is false, or debug logging has been disabled in a call to \
-         fmi3SetDebugLogging, the FMU must not call logMessage, except for fmi3Error and fmi3Fatal'",
     ),
 ];
 
@@ -903,14 +895,11 @@ impl Fuzz {
             // "the FMU must not call logMessage, except for fmi3Error and fmi3Fatal".
             let category = CATEGORIES.iter().position(|c| *c == m.category).unwrap();
             if m.status < S::Error && !on(category) {
-                if self.strict("L1") || !matches!(m.status, S::Warning | S::Discard) {
-                    self.fail(&format!(
-                        "{} logged {m:?} in category {}, which the importer did not enable",
-                        f.name(),
-                        m.category
-                    ));
-                }
-                self.known("L1");
+                self.fail(&format!(
+                    "{} logged {m:?} in category {}, which the importer did not enable",
+                    f.name(),
+                    m.category
+                ));
             }
         }
         if status == S::Error && !error_off {

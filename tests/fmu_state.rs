@@ -398,8 +398,8 @@ fn a_crafted_state_far_ahead_of_its_clocks_does_not_hang_the_next_step() {
 }
 
 /// A state whose controller clock starts at -inf (it would never advance:
-/// every step an endless loop) or ticks with a period of 0 is refused when
-/// it is read, naming the clock.
+/// every step an endless loop) or ticks with a period of 0 or below the
+/// shortest control_period is refused when it is read, naming the clock.
 #[test]
 fn a_crafted_state_with_a_broken_clock_is_refused() {
     let flight = Flight::Position;
@@ -422,11 +422,21 @@ fn a_crafted_state_with_a_broken_clock_is_refused() {
             f64::NEG_INFINITY,
             "the controller clock's start -inf is not finite",
         ),
-        (8, 0.0, "the controller clock's period 0 is not finite and > 0"),
+        (
+            8,
+            0.0,
+            "the controller clock's period 0 is not finite and >= 1e-5",
+        ),
         (
             8,
             -period,
-            "the controller clock's period -0.001 is not finite and > 0",
+            "the controller clock's period -0.001 is not finite and >= 1e-5",
+        ),
+        // Above 0, but 10^6 samples in every millisecond.
+        (
+            8,
+            1e-9,
+            "the controller clock's period 0.000000001 is not finite and >= 1e-5",
         ),
     ] {
         let mut bytes = blob.clone();

@@ -37,11 +37,12 @@ fn vr(name: &str) -> fmi2ValueReference {
         .value_reference
 }
 
-/// Every Real variable (outputs, state derivatives, inputs, parameters).
+/// Every Real variable of FMI 2.0 (outputs, state derivatives, inputs,
+/// parameters; not `time`, which FMI 2.0 leaves implicit).
 fn real_vrs() -> Vec<fmi2ValueReference> {
     Simulator::variables()
         .iter()
-        .filter(|v| matches!(v.access, Access::Real { .. }))
+        .filter(|v| matches!(v.access, Access::Real { .. }) && !v.independent)
         .map(|v| v.value_reference)
         .collect()
 }

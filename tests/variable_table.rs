@@ -66,7 +66,7 @@ fn start_values_lie_within_their_ranges() {
 /// interface changes it, and then this line with it, deliberately.
 #[test]
 fn guid_is_pinned_to_the_interface() {
-    assert_eq!(guid::<Simulator>(), "{0b3821d3-9a25-7504-97e9-3ead672baa85}");
+    assert_eq!(guid::<Simulator>(), "{2bf9c54c-e2be-9ba0-05bb-5d08d55b114d}");
 }
 
 /// FMI 3.0 wants value references unique across all types: each table's
@@ -169,4 +169,34 @@ fn guid_is_well_formed() {
             .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))),
         "{g}"
     );
+}
+
+/// FMI 2.0 leaves `time` implicit (modelDescription/src/fmi2.rs): its value
+/// reference is unknown to FMI 2.0's fmi2GetReal, as any undeclared one, and
+/// FMI 3.0's fmi3GetFloat64 reads it.
+#[test]
+fn time_is_a_variable_of_fmi3_only() {
+    use hexacopter::fmi2::instance::Instance;
+    use hexacopter::fmi2::logger::Logger;
+    use hexacopter::fmi2::states::Interface;
+    use hexacopter::variables::BaseType;
+    let read = |logger: Logger| {
+        let mut inst = Instance::<Simulator>::new(Interface::CoSimulation, logger);
+        let mut value = [f64::NAN];
+        let read = |access: &Access<Simulator>, m: &Simulator| match access {
+            Access::Real { get, .. } => Some(get(m)),
+            _ => None,
+        };
+        inst.get(BaseType::Real, &[0], &mut value, read).map(|_| value[0])
+    };
+    let fmi2 = read(Logger::new(None, std::ptr::null_mut(), "test", false));
+    assert_eq!(fmi2.unwrap_err().message, "unknown Real value reference 0");
+    assert_eq!(
+        read(Logger::fmi3(None, std::ptr::null_mut(), false)).unwrap(),
+        0.0
+    );
+    // The FMI 2.0 description declares no variable with it.
+    let xml = hexacopter::variables::model_description_xml::<Simulator>();
+    assert!(!xml.contains("valueReference=\"0\" description=\"Simulation time\""));
+    assert!(!xml.contains("independent"));
 }

@@ -203,9 +203,11 @@ fn half_health_halves_thrust_and_drag_torque() {
     // Halving is exact in binary floating point, term by term and in the sums.
     assert_eq!(half.thrust, 0.5 * full.thrust);
     assert_eq!(half.torque, 0.5 * full.torque);
-    // The rotors' angular momentum does not depend on the health.
+    // With J_m = 0 (the default) all of J_r is the propeller's, so half a
+    // propeller also halves the rotors' angular momentum (tests/lost_propeller.rs
+    // has the motor's share).
     let h: f64 = airframe.rotor_inertia * (300.0 - 250.0 + 280.0 - 310.0 + 260.0 - 290.0);
-    assert!((plant.rotor_momentum() - h).abs() < 1e-15);
+    assert!((plant.rotor_momentum() - 0.5 * h).abs() < 1e-15);
 }
 
 #[test]

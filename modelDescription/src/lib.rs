@@ -31,7 +31,10 @@
 
 mod capabilities;
 mod document;
+mod error;
+pub mod fmi2;
 pub mod fmi3;
+mod lexical;
 mod model;
 mod render;
 mod structure;
@@ -40,11 +43,13 @@ mod units;
 mod variables;
 
 pub use capabilities::{fmi3_counterpart, Counterpart, FlagError, FlagValue};
+pub use error::Error;
+pub use lexical::format_f64;
 pub use model::{
     Category, CoSimulation, DefaultExperiment, FmiModelDescription, FmiVersion, LogCategories, ModelExchange,
     VariableNamingConvention,
 };
-pub use render::{format_f64, to_xml, to_xml_fmi3, Error};
+pub use render::{to_xml, to_xml_fmi3};
 pub use structure::{DependencyKind, ModelStructure, Unknown};
 pub use types::{EnumerationType, IntegerType, Item, RealType, SimpleType, SimpleTypeKind, TypeDefinitions};
 pub use units::{BaseUnit, DisplayUnit, Unit, UnitDefinitions};

@@ -5,7 +5,7 @@ use std::fmt;
 
 use serde::Serialize;
 
-use crate::render::opt_f64;
+use crate::lexical::opt_f64;
 use crate::{fmi3, ModelStructure, ModelVariables, TypeDefinitions, UnitDefinitions};
 
 /// Root element `fmiModelDescription`: the model that [`to_xml`](crate::to_xml) renders

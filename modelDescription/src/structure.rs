@@ -5,7 +5,7 @@ use std::fmt;
 
 use serde::{Serialize, Serializer};
 
-use crate::render::opt_list;
+use crate::lexical::opt_list;
 
 /// `ModelStructure` element. FMI 2.0 writes each list as its element (`Outputs`,
 /// `Derivatives`, `InitialUnknowns`) holding `Unknown`s, omitted when empty; FMI 3.0

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::render::opt_f64;
+use crate::lexical::opt_f64;
 
 /// `TypeDefinitions` element.
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::render::{is_zero, opt_f64};
+use crate::lexical::{is_zero, opt_f64};
 
 /// `UnitDefinitions` element.
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]

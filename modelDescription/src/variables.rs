@@ -2,7 +2,7 @@
 
 use serde::{Serialize, Serializer};
 
-use crate::render::opt_f64;
+use crate::lexical::opt_f64;
 
 /// `ModelVariables` element.
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]

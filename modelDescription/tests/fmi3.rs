@@ -312,9 +312,12 @@ fn both_versions_pass_fmpy_validation_and_declare_the_same_variables() {
     let fmi3 = validate_with_fmpy("both_fmi3", &to_xml_fmi3(&md).unwrap()).unwrap();
     // Names, value references (FMI 3.0's own for the two that needed one), types,
     // causalities, variabilities, units and start values, variable by variable.
+    // FMI 3.0 declares the independent variable, FMI 2.0 leaves it implicit (src/fmi2.rs).
     let expected: Vec<String> = lines(&fmi2, "variable").into_iter().map(in_fmi3_terms).collect();
-    assert_eq!(lines(&fmi3, "variable"), expected);
-    assert_eq!(expected.len(), md.model_variables.variables.len());
+    let declared = lines(&fmi3, "variable");
+    assert_eq!(declared[0], "time 0 Float64 independent continuous s None");
+    assert_eq!(declared[1..], expected);
+    assert_eq!(expected.len() + 1, md.model_variables.variables.len());
     for kind in ["start", "output", "initial", "derivative"] {
         assert_eq!(lines(&fmi3, kind), lines(&fmi2, kind), "{kind}");
     }

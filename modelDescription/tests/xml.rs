@@ -288,7 +288,6 @@ fn elements_in_schema_order_with_key_attributes() {
         "<SimpleType name=\"Flag\">\n      <Boolean/>\n    </SimpleType>",
         "<Category name=\"logAll\"/>",
         "<DefaultExperiment startTime=\"0\" stopTime=\"10\" tolerance=\"1e-6\" stepSize=\"0.001\"/>",
-        "<ScalarVariable name=\"time\" valueReference=\"0\" causality=\"independent\" variability=\"continuous\">\n      <Real unit=\"s\"/>\n    </ScalarVariable>",
         "causality=\"parameter\" variability=\"fixed\" initial=\"exact\">\n      <Real declaredType=\"Angle\" unit=\"rad\" displayUnit=\"deg\" start=\"0.5\"/>",
         "description=\"Throttle &lt;0..1&gt; &amp; &quot;collective&quot; 'command'\" causality=\"input\"",
         "<Real unit=\"1\" min=\"0\" max=\"1\" start=\"0.25\"/>",
@@ -302,14 +301,17 @@ fn elements_in_schema_order_with_key_attributes() {
         "<Real start=\"0.30000000000000004\"/>",
         "<Real start=\"1e-300\"/>",
         "<Real start=\"6.02e23\"/>",
-        "<Outputs>\n      <Unknown index=\"4\" dependencies=\"\"/>\n    </Outputs>",
-        "<Unknown index=\"4\" dependencies=\"2 3\" dependenciesKind=\"dependent dependent\"/>",
-        "<Unknown index=\"9\"/>",
+        // Indices of FMI 2.0, the implicit time not counted (src/fmi2.rs).
+        "<Outputs>\n      <Unknown index=\"3\" dependencies=\"\"/>\n    </Outputs>",
+        "<Unknown index=\"3\" dependencies=\"1 2\" dependenciesKind=\"dependent dependent\"/>",
+        "<Unknown index=\"8\"/>",
     ] {
         find(&xml, needle);
     }
     assert!(!xml.contains("Derivatives") && !xml.contains("ModelExchange"));
     assert!(!xml.contains("reinit") && !xml.contains("derivative="));
+    // FMI 2.0 leaves the independent variable implicit.
+    assert!(!xml.contains("name=\"time\"") && !xml.contains("independent"));
 }
 
 #[test]
@@ -328,10 +330,11 @@ fn model_exchange_with_derivatives() {
         "<ModelExchange modelIdentifier=\"decay\" completedIntegratorStepNotNeeded=\"true\"",
     );
     assert!(me < find(&xml, "<CoSimulation modelIdentifier=\"decay\"/>"));
-    find(&xml, "<Real derivative=\"2\"/>");
+    // The implicit time not counted (src/fmi2.rs).
+    find(&xml, "<Real derivative=\"1\"/>");
     find(
         &xml,
-        "<Derivatives>\n      <Unknown index=\"3\" dependencies=\"2\"/>\n    </Derivatives>",
+        "<Derivatives>\n      <Unknown index=\"2\" dependencies=\"1\"/>\n    </Derivatives>",
     );
 }
 

@@ -177,23 +177,25 @@ pub struct Table {
 }
 
 impl Table {
-    /// The table with FMI 2.0's value references.
+    /// The table with FMI 2.0's value references, without the independent
+    /// variable, which FMI 2.0 leaves implicit (its value reference is unknown there).
     pub fn new() -> Self {
-        Self::numbered(|v| v.value_reference)
+        Self::numbered(|v| v.value_reference, false)
     }
 
     /// The table with FMI 3.0's value references (unique across types:
     /// Int32 from 1000, Boolean from 2000).
     pub fn fmi3() -> Self {
-        Self::numbered(|v| v.fmi3_value_reference())
+        Self::numbered(|v| v.fmi3_value_reference(), true)
     }
 
-    fn numbered(vr: impl Fn(&hexacopter::variables::Variable<Simulator>) -> u32) -> Self {
+    fn numbered(vr: impl Fn(&hexacopter::variables::Variable<Simulator>) -> u32, independent: bool) -> Self {
         let model = Simulator::default();
         let raw = Simulator::variables();
         let derivative_of: Vec<&str> = raw.iter().filter_map(|v| v.derivative_of).collect();
         let vars = raw
             .iter()
+            .filter(|v| independent || !v.independent)
             .map(|v| {
                 let (base, default) = match v.access {
                     Access::Real { get, .. } => (Base::Real, get(&model)),

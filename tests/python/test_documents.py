@@ -3,7 +3,10 @@
 page of docs/ (interface.md, controller.md, wind.md) show every capability
 flag, every variable and every output dependency of the packaged
 modelDescription.xml with the same values; the hexacopter's describe Model
-Exchange; and every link between the project's documents resolves."""
+Exchange; every link between the project's documents resolves; the README
+stays a short front door that links every page of docs/; and the benchmark
+page's summary has the rows `cargo xtask bench` prints. (That every example
+of the documents runs as written: test_examples.py.)"""
 
 import html.parser
 import pathlib
@@ -283,3 +286,48 @@ def test_every_docs_reference_names_a_file_of_the_project():
         for name in re.findall(r"\bdocs/([\w.-]+\.md)", text):
             assert (ROOT / "docs" / name).is_file(), f"{where} points to docs/{name}, which does not exist"
         assert not outside.search(text), f"{where} points outside the repository: {outside.search(text)[0]}"
+
+
+README = ROOT / "README.md"
+
+
+def test_the_readme_is_a_front_door():
+    """The README is read in five minutes: what it is, the platforms, the
+    two commands, three examples, the capability table and the links; the
+    measurements and details are pages of docs/, each linked from it."""
+    text = README.read_text()
+    assert len(text.splitlines()) <= 160, "the README is a front door: move details to docs/"
+    for command in ("`cargo xtask simulate`", "`cargo xtask test`"):
+        assert command in text, f"the README names the command {command}"
+    headings = [line.lstrip("#").strip() for line in text.splitlines() if line.startswith("## ")]
+    for heading in ("Platforms", "The two commands", "Capabilities", "Documentation"):
+        assert heading in headings, heading
+    for page in sorted((ROOT / "docs").glob("*.md")):
+        assert f"](docs/{page.name})" in text, f"the README links to docs/{page.name}"
+    assert len(re.findall(r"^```(?:python|sh)$", text, re.M)) == 3, "three examples"
+
+
+def bench_summary_rows():
+    """The names of the rows of `cargo xtask bench`'s summary table, as
+    xtask/src/main.rs prints them: its `row(...)` calls, the harness's
+    cases, and the extras-off cases again for the baseline library (which
+    has no extras)."""
+    source = (ROOT / "xtask" / "src" / "main.rs").read_text()
+    body = source[source.index("fn bench("):]
+    body = body[:body.index("\n}\n")]
+    rows = re.findall(r'\brow\(\s*"([^"]+)"', body)
+    cases = re.findall(r'\(\s*"(\w+)",\s*"([^"]+)",?\s*\)', source[source.index("const FMU_CASES"):])
+    suffix = re.search(r'row\(&format!\("\{what\}([^"]*)"\)', body)
+    assert rows and cases and suffix, "xtask/src/main.rs: the summary's rows are not where this test looks"
+    return (rows + [label for _, label in cases]
+            + [label + suffix.group(1) for case, label in cases if case.endswith("_off")])
+
+
+def test_the_benchmark_summary_shows_the_rows_cargo_xtask_bench_prints():
+    """docs/benchmarks.md's summary table has the rows of one run of
+    `cargo xtask bench --baseline ...`, named as it names them, no other."""
+    page = (ROOT / "docs" / "benchmarks.md").read_text()
+    table = page[page.index("| what | time | ratio |"):].split("\n\n", 1)[0]
+    shown = [row[0] for row in markdown_rows(table)[1:]]
+    printed = [name.replace("`", "") for name in bench_summary_rows()]
+    assert [name.replace("`", "") for name in shown] == printed

@@ -82,10 +82,14 @@ def test_the_fmi3_archive_declares_what_its_fmi2_twin_declares(twins, name):
     md2, md3 = (read_model_description(path, validate=True) for path in twins[name])
     assert (md2.fmiVersion, md3.fmiVersion) == ("2.0", "3.0")
     assert md3.instantiationToken == md2.guid
-    assert [declared(v) for v in md3.modelVariables] == [declared(v, from_fmi2=True) for v in md2.modelVariables]
-    assert unknowns(md3) == unknowns(md2)
+    # FMI 3.0 declares the independent variable, FMI 2.0 leaves it implicit
+    # (modelDescription/src/fmi2.rs): the rest alike.
     independent = [v.name for v in md3.modelVariables if v.causality == "independent"]
     assert independent == ["time"]
+    assert [v.name for v in md2.modelVariables if v.causality == "independent"] == []
+    assert [declared(v) for v in md3.modelVariables if v.causality != "independent"] == \
+        [declared(v, from_fmi2=True) for v in md2.modelVariables]
+    assert unknowns(md3) == unknowns(md2)
     for attribute in ("modelName", "description", "author", "version", "license", "generationTool",
                       "variableNamingConvention"):
         assert getattr(md3, attribute) == getattr(md2, attribute), attribute

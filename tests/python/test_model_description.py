@@ -1,10 +1,13 @@
 """The FMU passes fmpy's validation, and its model description is the
 interface of docs/interface.md, consistent with the binary."""
 
+import pathlib
 import re
 import subprocess
+import sys
 import zipfile
 
+import pytest
 from fmpy.validation import validate_fmu
 
 from conftest import LICENSE_FILES, OFFICIAL, require
@@ -132,3 +135,30 @@ def test_the_state_outputs_have_no_direct_feedthrough(model_description):
     assert feedthrough["airspeed"] == {"wind_x", "wind_y", "wind_z"}
     assert feedthrough["motor_speed[3]"] == {"motor_speed_cmd[3]"}
     assert feedthrough["x_error"] == {"x_ref"}
+
+
+LIBCOSIM_LOAD = """
+import sys
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+from libcosimpy.CosimSlave import CosimLocalSlave
+log_output_level(CosimLogLevel.TRACE)
+execution = CosimExecution.from_step_size(step_size=10_000_000)
+assert execution.add_local_slave(local_slave=CosimLocalSlave(fmu_path=sys.argv[1], instance_name="fmu")) == 0
+"""
+
+
+@pytest.mark.parametrize("name", ["Hexacopter", "HexacopterController", "Wind"])
+def test_libcosim_loads_the_fmu_without_an_error_or_warning(fmu_path, name):
+    """libcosim parses the model description with the FMI Library, which logs
+    at error level, whatever the log level, an FMI 2.0 independent variable
+    declared without start ("Start attribute is required ..."; FMI 2.0 forbids
+    it one): FMI 2.0 leaves `time` implicit (modelDescription/src/fmi2.rs).
+    Loaded at trace level, no line is a warning or an error."""
+    fmu = pathlib.Path(fmu_path).with_name(f"{name}.fmu")
+    out = subprocess.run([sys.executable, "-c", LIBCOSIM_LOAD, str(fmu)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-3000:]
+    log = (out.stdout + out.stderr).splitlines()
+    assert any("[FMI Library: FMI2XML]" in line for line in log), "the FMI Library parsed nothing?"
+    bad = [line for line in log if "[warning]" in line or "[error]" in line]
+    assert not bad, "\n".join(bad)

@@ -2,7 +2,9 @@
 the number of workers, nothing lost when a worker dies, failed flights
 recorded, an interrupted study resumed without redoing its runs."""
 
+import math
 import os
+import re
 import signal
 import sys
 import threading
@@ -232,3 +234,110 @@ def test_a_study_resumed_with_more_runs_flies_its_short_last_batch_again(tmp_pat
     table, timing = st.run_study(path, fmu_path, out=out, workers=1, runs=6)
     assert table.column("run").to_pylist() == list(range(6))
     assert timing["flights"] == 3
+
+
+# The section 4.2 task with nothing lost: the approach from the origin to
+# (10, 5, 5) m, the paper's airframe, 10 s (measured: within 0.5 m from
+# 6.2 s on, 0.095 m at 10 s, getting closer all the way).
+APPROACH = """
+name = "approach"
+title = "Section 4.2 approach, no loss"
+scenario = "section_4_2"
+runs = 2
+seed = 5
+batch = 2
+stop_time = 10.0
+communication_step = 0.01
+[samples.mass_scale]
+kind = "scale"
+parameters = ["mass"]
+distribution = "uniform"
+low = 0.99
+high = 1.01
+[metrics]
+"""
+
+
+def approach_study(tmp_path, metrics=""):
+    path = tmp_path / "approach.toml"
+    path.write_text(APPROACH + metrics)
+    return path
+
+
+@pytest.fixture(scope="module")
+def approach_flight(tmp_path_factory, fmu_path):
+    """One flight of the approach study, its recorded outputs as `metrics` takes them."""
+    study = st.load_study(approach_study(tmp_path_factory.mktemp("approach")))
+    times, out, event_time, target, _ = st.simulate_scenario(study, fmu_path, st.draw(study, 0))
+    return times, {n: out[:, i] for i, n in enumerate(st.RECORDED)}, event_time, target
+
+
+def approach_metrics(tmp_path, flight, metrics):
+    return st.metrics(st.load_study(approach_study(tmp_path, metrics)), *flight)
+
+
+def test_an_approach_without_an_event_succeeds_once_it_arrives_and_stays(tmp_path, fmu_path):
+    """No event: by default the error counts from the first arrival within
+    `radius` (0.5 m, reached at about 6.2 s), not from t = 0, where the
+    set point is 11 m away; every flight is held. The error after the
+    (absent) event still spans the whole flight, as before. The rows as a
+    Dask task makes them (`fly`), without a cluster: the tests above run
+    the same rows through Dask."""
+    study = st.load_study(approach_study(tmp_path, "radius = 0.5\n"))
+    rows = [st.fly(study, fmu_path, i)[0] for i in range(study.runs)]
+    assert [r["status"] for r in rows] == ["ok", "ok"], rows
+    for r in rows:
+        assert r["success"], r
+        assert 5.0 < r["error_counted_from"] < 8.0 and r["max_counted_error"] <= 0.5
+        assert r["max_error_after_event"] > 10.0 and r["final_position_error"] < 0.2
+
+
+def test_a_radius_below_the_achievable_error_fails_the_approach(tmp_path, approach_flight):
+    """0.05 m: never reached within the 10 s (0.095 m at the end), so the
+    flight never arrives and is not held."""
+    m = approach_metrics(tmp_path, approach_flight, "radius = 0.05\n")
+    assert m["error_counted_from"] == math.inf and m["max_counted_error"] == math.inf
+    assert not m["success"] and not m["crashed"]
+
+
+def test_the_error_may_count_from_a_time_or_from_the_event(tmp_path, approach_flight):
+    """A time: from 8 s the flight stays within 0.5 m (0.23 m at 8 s), from
+    2 s it is still metres away; "event" without an event is the whole
+    flight, which no approach holds."""
+    late = approach_metrics(tmp_path, approach_flight, "radius = 0.5\nerror_from = 8.0\n")
+    assert late["success"] and late["error_counted_from"] == 8.0 and late["max_counted_error"] < 0.3
+    early = approach_metrics(tmp_path, approach_flight, "radius = 0.5\nerror_from = 2\n")
+    assert not early["success"] and early["max_counted_error"] > 5.0
+    whole = approach_metrics(tmp_path, approach_flight, 'radius = 0.5\nerror_from = "event"\n')
+    assert not whole["success"] and whole["error_counted_from"] == 0.0
+
+
+def test_a_flight_with_an_event_counts_from_it_by_default():
+    """A rotor-loss study keeps counting from the loss: a synthetic flight
+    that arrives at 5 s, strays 2 m at 10 s and loses its rotor at 12 s is
+    held within 1 m by default (and with "event"), not with "arrival"."""
+    t = np.arange(1, 2001) * 0.01
+    offset = np.where(t < 5.0, 10.0, 0.0) + np.where(np.abs(t - 10.0) < 0.1, 2.0, 0.0)
+    r = {"x": 10.0 + offset, "y": np.full_like(t, 5.0), "z": np.full_like(t, 5.0),
+         **{n: np.zeros_like(t) for n in ("roll", "pitch", "yaw")}}
+    study = st.load_study(ROOT / "studies" / "rotor_loss_dispersion.toml")
+    assert study.error_from is None
+    for error_from, held in [(None, True), ("event", True), ("arrival", False)]:
+        study.error_from = error_from
+        m = st.metrics(study, t, r, 12.0, (10.0, 5.0, 5.0))
+        assert m["success"] == held, error_from
+        assert m["error_counted_from"] == (5.0 if error_from == "arrival" else 12.0)
+
+
+@pytest.mark.parametrize("line, message", [
+    ('error_from = "arrivel"', "error_from = 'arrivel'"),
+    ("error_from = -1.0", "error_from = -1.0"),
+    ("error_from = 10.0", "before stop_time (10 s)"),
+    ("error_from = true", "error_from = True"),
+    ("error_from = nan", "error_from = nan"),
+    ("error_form = 8.0", "unknown key 'error_form'"),
+    ("radius = 0.0", "radius = 0.0"),
+])
+def test_a_bad_metrics_key_is_refused_when_the_study_is_read(tmp_path, line, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        st.load_study(approach_study(tmp_path, line + "\n"))

@@ -70,9 +70,11 @@ pub fn dist() -> Result<PathBuf, String> {
                 println!("dist: {} links with zig through cargo-zigbuild", platform.triple);
             }
         }
+        let packages: Vec<&str> = crate::fmu::CRATES.iter().map(|fmu| fmu.package).collect();
         run(&mut platforms::build_command(
             &group,
             route,
+            &packages,
             &build_dir(route),
             &venv_bin,
         ))?;
@@ -94,7 +96,11 @@ pub fn dist() -> Result<PathBuf, String> {
         std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))
     };
     let mut files = crate::fmu::package_all(&out_dir, &all, &library)?;
-    files.extend(crate::ssp::generate(&out_dir, &out_dir.join("systems"))?);
+    files.extend(crate::ssp::generate(
+        &out_dir,
+        &crate::fmu::fmi3_dir(&out_dir),
+        &out_dir.join("systems"),
+    )?);
     files.push(copy(&root().join("README.md"), &out_dir.join("README.md"))?);
     files.extend(copy_tree(&root().join("docs"), &out_dir.join("docs"))?);
     files.push(out_dir.join("modelDescription.xml"));

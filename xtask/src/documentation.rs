@@ -273,13 +273,15 @@ fn dependency_table(md: &FmiModelDescription) -> Table {
 }
 
 /// The variables of `md` that the hexacopter FMU has too, by name: how each
-/// is declared here and there.
+/// is declared here and there. Not the independent variable, which every FMU
+/// has (FMI 2.0 leaves it implicit).
 fn shared_table(md: &FmiModelDescription) -> Table {
     let plant = model_description::<Simulator>();
     let rows = md
         .model_variables
         .variables
         .iter()
+        .filter(|v| v.causality != Some(Causality::Independent))
         .filter_map(|v| {
             let there = plant
                 .model_variables

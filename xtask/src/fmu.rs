@@ -76,7 +76,7 @@ pub fn build_all() -> Result<Vec<PathBuf>, String> {
         let path = release.join(platform.library_file(lib_name));
         std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))
     })?;
-    for path in crate::ssp::generate(&out_dir, &root().join("systems"))? {
+    for path in crate::ssp::generate(&out_dir, &fmi3_dir(&out_dir), &root().join("systems"))? {
         println!("wrote {}", path.display());
     }
     Ok(paths)

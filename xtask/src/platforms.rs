@@ -261,7 +261,7 @@ pub fn groups<'a>(routes: &[(&'a Platform, Route)]) -> Vec<(Route, Vec<&'a Platf
     groups
 }
 
-/// The release build of the FMU libraries for `platforms` (one of
+/// The release build of the libraries of `packages` for `platforms` (one of
 /// [`groups`]), stripped: the exported FMI functions stay (they are dynamic
 /// symbols), the local symbol tables go. Where zig links (macOS), rustc does
 /// two things that Apple's linker would: zig ignores the exported-symbols
@@ -272,13 +272,19 @@ pub fn groups<'a>(routes: &[(&'a Platform, Route)]) -> Vec<(Route, Vec<&'a Platf
 /// and the install name would be the path of the build, unless rustc gives
 /// `@rpath/lib<name>.dylib` (`-Zosx-rpath-install-name`). Both are unstable
 /// options, allowed by `RUSTC_BOOTSTRAP=1`.
-pub fn build_command(platforms: &[&Platform], route: Route, target_dir: &Path, venv_bin: &Path) -> Command {
+pub fn build_command(
+    platforms: &[&Platform],
+    route: Route,
+    packages: &[&str],
+    target_dir: &Path,
+    venv_bin: &Path,
+) -> Command {
     let mut command = cargo_command(platforms, route, "build", target_dir, venv_bin);
     command
         .args(["--release", "--lib"])
         .env("CARGO_PROFILE_RELEASE_STRIP", "symbols");
-    for fmu in &crate::fmu::CRATES {
-        command.args(["--package", fmu.package]);
+    for package in packages {
+        command.args(["--package", package]);
     }
     for platform in platforms.iter().filter(|p| p.linker == Linker::Zig) {
         command.env("RUSTC_BOOTSTRAP", "1").env(

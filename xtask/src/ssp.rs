@@ -251,9 +251,9 @@ fn write_ssp(
 const CALM: &str =
     "The hexacopter (control mode 0), its controller FMU and a calm wind: the paper's section 4.2 task";
 
-/// Generates the systems into `dir` from the FMUs in `fmu_dir` (and its FMI
-/// 3.0 archives in `fmi3/`); returns their paths.
-pub fn generate(fmu_dir: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
+/// Generates the systems into `dir` from the FMI 2.0 FMUs in `fmu_dir` and
+/// the FMI 3.0 ones in `fmi3_dir`; returns their paths.
+pub fn generate(fmu_dir: &Path, fmi3_dir: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let calm = components("paper", &[("mean_wind_speed", toml::Value::Float(0.0))])?;
     let windy = components(
         "typhoon_h480",
@@ -289,7 +289,7 @@ pub fn generate(fmu_dir: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
         write_ssp(
             "closed_loop_fmi3",
             &ssd("closed_loop_fmi3", &format!("{CALM}, as FMI 3.0 FMUs"), "section_4_2", &calm),
-            &crate::fmu::fmi3_dir(fmu_dir),
+            fmi3_dir,
             dir,
             &calm,
         )?,

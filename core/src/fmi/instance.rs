@@ -171,18 +171,21 @@ impl<M: FmuModel> Instance<M> {
 
     /// The index into the table of the variable of type `base` that this
     /// version calls `vr` (FMI 3.0 numbers Int32 and Boolean variables in
-    /// blocks of their own: `variables::value_reference`).
+    /// blocks of their own: `variables::value_reference`). FMI 2.0's model
+    /// description leaves the independent variable implicit
+    /// (`model_description::fmi2`), so its value reference is none there.
     #[inline]
     fn index(&self, base: BaseType, vr: u32) -> Option<usize> {
-        let vr = match self.version() {
+        let version = self.version();
+        let vr = match version {
             Version::Fmi2 => vr,
             Version::Fmi3 => fmi2_value_reference(base, vr)?,
         };
-        self.table.lookup[base as usize]
+        let index = self.table.lookup[base as usize]
             .get(vr as usize)
             .copied()
-            .flatten()
-            .map(|i| i as usize)
+            .flatten()? as usize;
+        (version == Version::Fmi3 || !self.table.variables[index].independent).then_some(index)
     }
 
     pub(crate) fn find(&self, base: BaseType, vr: u32) -> Result<&Variable<M>, Failure> {
@@ -198,10 +201,20 @@ impl<M: FmuModel> Instance<M> {
 
     /// Before reading values in initialization mode, rebuild the model so that
     /// outputs reflect parameters set since.
+    /// In Model Exchange, the inputs set since act at once: the outputs they
+    /// feed through to are read consistent with them ([`FmuModel::apply_inputs`]).
     fn refresh_for_read(&mut self) -> Result<(), Failure> {
         if self.state == State::InitializationMode && self.parameters_changed {
             self.model.initialize(self.start_time).map_err(error)?;
             self.parameters_changed = false;
+        }
+        if self.interface == Interface::ModelExchange
+            && matches!(
+                self.state,
+                State::InitializationMode | State::EventMode | State::ContinuousTimeMode
+            )
+        {
+            self.model.apply_inputs();
         }
         Ok(())
     }

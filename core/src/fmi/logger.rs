@@ -1,12 +1,10 @@
 //! The importer's logger callback of either version, the log categories,
 //! and FMI 2.0's `"%s"` formatting.
 
-use std::ffi::{c_char, CString};
+use std::ffi::{CStr, CString};
 
 use super::states::Version;
 use super::status::Status;
-use crate::fmi2::types::{fmi2CallbackLogger, fmi2ComponentEnvironment};
-use crate::fmi3::types::{fmi3InstanceEnvironment, fmi3LogMessageCallback};
 pub use crate::variables::Category;
 
 /// The category a message of `status` belongs to.
@@ -27,60 +25,26 @@ fn category_of(status: Status) -> Category {
 /// and logAll follow `loggingOn` of fmi2Instantiate.
 #[derive(Debug)]
 pub struct Logger {
-    sink: Sink,
+    sink: Box<dyn LogSink>,
+    version: Version,
     enabled: [bool; Category::ALL.len()],
 }
 
-/// Where messages go: each version's callback has its own signature.
-#[derive(Debug)]
-enum Sink {
-    /// printf-style, with the instance's name.
-    Fmi2 {
-        callback: fmi2CallbackLogger,
-        environment: fmi2ComponentEnvironment,
-        instance_name: CString,
-    },
-    /// The message as it is; the environment identifies the instance.
-    Fmi3 {
-        callback: fmi3LogMessageCallback,
-        environment: fmi3InstanceEnvironment,
-    },
+/// Where a logger's messages go: the importer's callback, whose signature is
+/// its FMI version's, wrapped by that version's C layer (`fmi2::log_sink`,
+/// `fmi3::log_sink`), so that this module names neither.
+pub trait LogSink: std::fmt::Debug {
+    /// Sends one message to the importer (both strings NUL-terminated).
+    fn send(&self, status: Status, category: &CStr, message: &CStr);
 }
 
 impl Logger {
-    /// A logger for one FMI 2.0 instance.
-    pub fn new(
-        callback: fmi2CallbackLogger,
-        environment: fmi2ComponentEnvironment,
-        instance_name: &str,
-        logging_on: bool,
-    ) -> Self {
-        let sink = Sink::Fmi2 {
-            callback,
-            environment,
-            instance_name: to_c_string(instance_name),
-        };
-        Self::with_sink(sink, logging_on)
-    }
-
-    /// A logger for one FMI 3.0 instance; the callback may be NULL.
-    pub fn fmi3(
-        callback: fmi3LogMessageCallback,
-        environment: fmi3InstanceEnvironment,
-        logging_on: bool,
-    ) -> Self {
-        Self::with_sink(
-            Sink::Fmi3 {
-                callback,
-                environment,
-            },
-            logging_on,
-        )
-    }
-
-    fn with_sink(sink: Sink, logging_on: bool) -> Self {
+    /// A logger of an instance created through `version`, sending to `sink`,
+    /// with logEvents and logAll as `logging_on` says.
+    pub fn with_sink(sink: Box<dyn LogSink>, version: Version, logging_on: bool) -> Self {
         let mut logger = Self {
             sink,
+            version,
             enabled: [true; Category::ALL.len()],
         };
         logger.set_debug_logging(logging_on);
@@ -90,17 +54,24 @@ impl Logger {
     /// The FMI version whose callback this logger calls.
     #[inline]
     pub fn version(&self) -> Version {
-        match self.sink {
-            Sink::Fmi2 { .. } => Version::Fmi2,
-            Sink::Fmi3 { .. } => Version::Fmi3,
-        }
+        self.version
     }
 
-    /// fmi2SetDebugLogging with no categories: debug messages on or off;
-    /// problems stay reported.
+    /// fmi2SetDebugLogging / fmi3SetDebugLogging with no categories (and
+    /// `loggingOn` of instantiation): every category on, or off. Off, FMI
+    /// 2.0 still reports warnings and discards (its categories can be
+    /// switched off by name); FMI 3.0 only errors and fatal errors (2.2.3:
+    /// "If loggingOn is false ... the FMU must not call logMessage, except
+    /// for fmi3Error and fmi3Fatal").
     pub fn set_debug_logging(&mut self, on: bool) {
+        let version = self.version;
         for (enabled, category) in self.enabled.iter_mut().zip(Category::ALL) {
-            *enabled = on || !matches!(category, Category::Events | Category::All);
+            *enabled = on
+                || match category {
+                    Category::Events | Category::All => false,
+                    Category::StatusWarning | Category::StatusDiscard => version == Version::Fmi2,
+                    Category::StatusError | Category::StatusFatal => true,
+                };
         }
     }
 
@@ -126,39 +97,11 @@ impl Logger {
         }
         let category = to_c_string(category.name());
         let message = to_c_string(message);
-        match &self.sink {
-            Sink::Fmi2 {
-                callback: Some(callback),
-                environment,
-                instance_name,
-            } => {
-                // SAFETY: the callback was supplied by the importer for
-                // exactly this use; every string is NUL-terminated and
-                // outlives the call, and the message goes in as an argument
-                // to "%s", never as the format.
-                unsafe {
-                    callback(
-                        *environment,
-                        instance_name.as_ptr(),
-                        status.into(),
-                        category.as_ptr(),
-                        c"%s".as_ptr() as *const c_char,
-                        message.as_ptr(),
-                    );
-                }
-            }
-            Sink::Fmi3 {
-                callback: Some(callback),
-                environment,
-            } => {
-                // SAFETY: as above; FMI 3.0 takes the message as it is.
-                unsafe { callback(*environment, status, category.as_ptr(), message.as_ptr()) }
-            }
-            _ => {}
-        }
+        self.sink.send(status, &category, &message);
     }
 }
 
-fn to_c_string(text: &str) -> CString {
+/// `text` as a C string, NULs written as `\0`.
+pub fn to_c_string(text: &str) -> CString {
     CString::new(text.replace('\0', "\\0")).expect("NULs were replaced")
 }

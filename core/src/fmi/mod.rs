@@ -12,8 +12,6 @@ pub mod instance;
 pub mod io_derivatives;
 pub mod logger;
 pub mod model_exchange;
-#[cfg(test)]
-mod panic_tests;
 pub mod shared;
 pub mod states;
 pub mod status;

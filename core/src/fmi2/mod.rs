@@ -6,6 +6,9 @@
 
 pub mod exports;
 pub mod ffi;
+pub mod log_sink;
+#[cfg(test)]
+mod panic_tests;
 pub mod states;
 pub mod types;
 

@@ -5,5 +5,6 @@
 
 pub mod exports;
 pub mod ffi;
+pub mod log_sink;
 pub mod states;
 pub mod types;

@@ -372,9 +372,11 @@ impl Hexacopter {
         Wrench { thrust, torque }
     }
 
-    /// Rotor angular momentum along body +z (kg m^2/s).
+    /// Rotor angular momentum along body +z at the current speeds and
+    /// health (kg m^2/s); see [`Vehicle::rotor_momentum`].
     pub fn rotor_momentum(&self) -> f64 {
-        self.airframe.rotor_inertia * self.vehicle.allocation.spin_sum(self.rotor_speeds())
+        self.vehicle
+            .rotor_momentum(self.rotor_speeds(), &self.surroundings.health)
     }
 
     /// ZYX Euler angles of the current attitude.

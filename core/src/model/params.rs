@@ -24,6 +24,11 @@ pub struct Airframe {
     pub inertia: [f64; 3],
     /// Rotational inertia J_r of one rotor with its propeller (kg m^2).
     pub rotor_inertia: f64,
+    /// Fraction f_m in [0, 1] of J_r in the motor's own spinning parts
+    /// (bell, magnets, shaft): `J_m = f_m J_r` stays when the propeller is
+    /// lost, the propeller's `J_p = (1 - f_m) J_r` goes with it. 0 (the
+    /// default; the paper gives no split): all of J_r is the propeller's.
+    pub motor_inertia_fraction: f64,
     /// Upper limit of every rotor speed (rad/s); commands are clamped to [0, limit].
     pub motor_speed_max: f64,
     /// Motor time constants (s) of the first-order lag from the command to the
@@ -65,6 +70,7 @@ impl Airframe {
             c_tau: 2.925e-7 / (RAD_S_PER_RPM * RAD_S_PER_RPM),
             inertia: [0.14822, 0.053208, 0.29239],
             rotor_inertia: 3.357e-5,
+            motor_inertia_fraction: 0.0,
             motor_speed_max: DEFAULT_MOTOR_SPEED_MAX,
             motor_time_constant: MotorLag::default(),
             body_drag: [0.0; 3],
@@ -109,6 +115,7 @@ impl Airframe {
             ("Cd_y", self.body_drag[1]),
             ("Cd_z", self.body_drag[2]),
             ("rotor_drag_coefficient", self.rotor_drag),
+            ("J_r_motor_fraction", self.motor_inertia_fraction),
         ];
         if let Some(&(name, value)) = named.iter().find(|(_, v)| !v.is_finite()) {
             return Err(NotFinite { name, value });
@@ -143,6 +150,13 @@ impl Airframe {
         non_negative("J_r", self.rotor_inertia)?;
         for (name, value) in &named[10..] {
             non_negative(name, *value)?;
+        }
+        if self.motor_inertia_fraction > 1.0 {
+            return Err(AboveLimit {
+                name: "J_r_motor_fraction",
+                value: self.motor_inertia_fraction,
+                limit: 1.0,
+            });
         }
         let lag = self.motor_time_constant;
         if (lag.up > 0.0) != (lag.down > 0.0) {
@@ -254,6 +268,15 @@ pub enum ParamError {
         /// The parameter it goes with.
         other: &'static str,
     },
+    /// The value exceeds its upper limit (a fraction above 1).
+    AboveLimit {
+        /// Parameter name as in the FMU interface.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The largest value admitted.
+        limit: f64,
+    },
 }
 
 impl ParamError {
@@ -265,7 +288,8 @@ impl ParamError {
             | Self::TooLarge { name, .. }
             | Self::Negative { name, .. }
             | Self::BelowStep { name, .. }
-            | Self::BothOrNeither { name, .. } => name,
+            | Self::BothOrNeither { name, .. }
+            | Self::AboveLimit { name, .. } => name,
         }
     }
 }
@@ -285,6 +309,7 @@ impl fmt::Display for ParamError {
                 f,
                 "parameter {name} = {value}: {other} and {name} must both be 0 (no motor dynamics) or both > 0"
             ),
+            Self::AboveLimit { name, value, limit } => write!(f, "parameter {name} = {value} must be <= {limit}"),
             Self::TooLarge { name, value } => {
                 write!(
                     f,

@@ -160,9 +160,12 @@ pub struct Loads<T: Scalar = f64> {
     /// Body torque (N m): the rotors' (18), (19), (21), plus with `extras` the
     /// rotor-drag moments and the external torque.
     pub torque: Vector3<T>,
-    /// Rotor angular momentum h along body +z, J_r sum_i s_i w_i = -J_r w_r (kg m^2/s).
+    /// Rotor angular momentum h along body +z, sum_i s_i J_i w_i with each
+    /// rotor's inertia J_i after its health; J_r sum_i s_i w_i = -J_r w_r
+    /// (eq. 22) with every rotor intact (kg m^2/s).
     pub rotor_momentum: T,
-    /// dh/dt along body +z (kg m^2/s^2): non-zero only with motor dynamics.
+    /// dh/dt = sum_i s_i J_i dw_i/dt along body +z (kg m^2/s^2): non-zero
+    /// only with motor dynamics.
     pub rotor_momentum_rate: T,
     /// Force in the body frame besides the thrust: body and rotor drag (N).
     pub force_body: Vector3<T>,

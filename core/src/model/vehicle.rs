@@ -10,9 +10,17 @@
 //! Equations (the paper's, plus):
 //! - motors: `dw_i/dt = (c_i - w_i) / tau`, `tau = tau_up` where `c_i > w_i`,
 //!   else `tau_down`; without motor dynamics `w_i = c_i` and `dw_i/dt = 0`;
-//! - rotor i with health `eta_i`: thrust `eta_i C_T w_i^2`, drag torque
-//!   `-s_i eta_i C_tau w_i^2` (so the wrench is `A (eta_i w_i^2)`, eqs. 17-21);
-//!   its angular momentum `J_r s_i w_i` does not depend on the health;
+//! - rotor i with health `eta_i`, the fraction of its propeller still there:
+//!   thrust `eta_i C_T w_i^2`, drag torque `-s_i eta_i C_tau w_i^2` (so the
+//!   wrench is `A (eta_i w_i^2)`, eqs. 17-21), and inertia
+//!   `J_i = J_m + eta_i J_p` (motor `J_m = f_m J_r`, propeller
+//!   `J_p = (1 - f_m) J_r`): a lost propeller takes its share of the angular
+//!   momentum with it;
+//! - rotor angular momentum `h = sum_i s_i J_i w_i` along body z (the
+//!   paper's `-J_r w_r` of eq. 22 when every rotor is intact) and the
+//!   reaction of the motors' torque `dh/dt = sum_i s_i J_i dw_i/dt`: a
+//!   propeller that leaves carries its momentum away and pushes nothing on
+//!   the body, so a change of health has no `d(eta)/dt` term;
 //! - air velocity in body axes `v_a = Q(q)^T (v - wind)`; body drag
 //!   `-|v_a| diag(Cd) v_a`; rotor drag at hub `r_i`:
 //!   `F_i = -k_d eta_i w_i (v_i,x, v_i,y, 0)` with `v_i = v_a + nu x r_i`, and
@@ -78,8 +86,10 @@ pub struct Surroundings<T: Scalar = f64> {
     pub force: Vector3<T>,
     /// External torque, body frame (N m).
     pub torque: Vector3<T>,
-    /// Rotor health eta_i in [0, 1]: the fraction of thrust, drag torque and
-    /// H-force that rotor i + 1 still produces (1: intact, 0: propeller lost).
+    /// Rotor health eta_i in [0, 1]: the fraction of its propeller that rotor
+    /// i + 1 still has, which scales its thrust, drag torque, H-force and the
+    /// propeller's share of its inertia (1: intact, 0: propeller lost, the
+    /// motor still turning).
     pub health: [T; ROTOR_COUNT],
 }
 
@@ -144,8 +154,11 @@ pub struct Vehicle {
     pub allocation: Allocation,
     /// Rotor hub positions r_i in the body frame (m), one column per rotor.
     pub hubs: SMatrix<f64, 3, ROTOR_COUNT>,
-    /// Rotor inertia J_r (kg m^2).
+    /// Rotor inertia J_r, motor and propeller (kg m^2).
     pub rotor_inertia: f64,
+    /// The propeller's share J_p = (1 - f_m) J_r of the rotor inertia, which
+    /// the health scales (kg m^2).
+    pub propeller_inertia: f64,
     /// Motor time constants (s).
     pub lag: MotorLag,
     /// Body drag coefficients (Cd_x, Cd_y, Cd_z), N/(m/s)^2.
@@ -170,6 +183,7 @@ impl Vehicle {
             allocation: Allocation::new(rotors, airframe.arm_length, airframe.c_t, airframe.c_tau),
             hubs,
             rotor_inertia: airframe.rotor_inertia,
+            propeller_inertia: (1.0 - airframe.motor_inertia_fraction) * airframe.rotor_inertia,
             lag: airframe.motor_time_constant,
             body_drag: Vector3::from(airframe.body_drag),
             rotor_drag: airframe.rotor_drag,
@@ -232,6 +246,27 @@ impl Vehicle {
         (u[0], Vector3::new(u[1], u[2], u[3]))
     }
 
+    /// The rotors' angular momentum along body +z at speeds `w` (rad/s) with
+    /// health `eta` (kg m^2/s): `h = sum_i s_i J_i w_i`, each rotor's inertia
+    /// `J_i = J_r - (1 - eta_i) J_p` (= `J_m + eta_i J_p`), the motor's share
+    /// kept and the propeller's scaled by what is left of it. At the rates
+    /// `dw/dt` (rad/s^2) it is the momentum's rate `dh/dt` (N m) that the
+    /// motors' torque puts into the rotors: the health is constant while the
+    /// propeller is on, and a propeller that comes off takes its momentum
+    /// away without a torque on the body. The gyroscopic term of eqs.
+    /// (28)-(29) is `-nu x (0, 0, h)` (conventions.md's sign).
+    ///
+    /// Written as the paper's `J_r sum_i s_i w_i` (eq. 22, `= -J_r w_r`) less
+    /// the missing propellers' part, so that with every rotor intact the
+    /// correction is an exact 0 and the paper's bits are kept, while a dual
+    /// health still carries its tangent, `dh/d eta_i = s_i J_p w_i`.
+    #[inline]
+    pub fn rotor_momentum<T: RealField + Copy>(&self, w: &[T; ROTOR_COUNT], eta: &[T; ROTOR_COUNT]) -> T {
+        let (j_r, j_p): (T, T) = (convert(self.rotor_inertia), convert(self.propeller_inertia));
+        let missing = std::array::from_fn(|i| (T::one() - eta[i]) * w[i]);
+        j_r * self.allocation.spin_sum(w) - j_p * self.allocation.spin_sum(&missing)
+    }
+
     /// Everything that acts on the body at rigid-body state `s` with rotor
     /// speeds `w` (rad/s) changing at `w_rate` (rad/s^2), in `surroundings`.
     /// The terms beyond the paper are left out where they are zero, so that
@@ -290,14 +325,14 @@ impl Vehicle {
         surroundings: &Surroundings<T>,
         extras: bool,
     ) -> Loads<T> {
-        let (thrust, torque) = self.rotor_wrench(w, &surroundings.health);
-        let j_r: T = convert(self.rotor_inertia);
-        let mut loads = Loads::paper(thrust, torque, j_r * self.allocation.spin_sum(w));
+        let eta = &surroundings.health;
+        let (thrust, torque) = self.rotor_wrench(w, eta);
+        let mut loads = Loads::paper(thrust, torque, self.rotor_momentum(w, eta));
         if !extras {
             return loads;
         }
         loads.extras = true;
-        loads.rotor_momentum_rate = j_r * self.allocation.spin_sum(w_rate);
+        loads.rotor_momentum_rate = self.rotor_momentum(w_rate, eta);
         loads.force_earth = surroundings.force;
         loads.torque += surroundings.torque;
         loads

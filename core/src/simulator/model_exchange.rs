@@ -76,7 +76,7 @@ impl Simulator {
     /// The inputs act on the plant at once in Model Exchange (there is no
     /// communication step to hold them over): in mode 0 the rotor commands,
     /// in every mode the surroundings.
-    pub(super) fn apply_inputs(&mut self) {
+    pub fn apply_inputs(&mut self) {
         if !self.is_controlled() {
             // Inputs are checked for finiteness when set.
             let _ = self.plant.set_rotor_commands(&self.inputs.motor_speeds);

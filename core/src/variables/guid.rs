@@ -26,8 +26,13 @@ pub fn guid_of<M: FmuModel>(variables: &[Variable<M>]) -> String {
             v.value_reference,
             v.base_type(),
             v.causality,
-            // The independent variable is a local to the boundary, not in the XML.
-            if v.independent { " independent" } else { "" },
+            // The independent variable is a local to the boundary, not in the
+            // table's causalities; FMI 2.0 leaves it implicit.
+            if v.independent {
+                " independent, implicit in FMI 2.0"
+            } else {
+                ""
+            },
             v.variability,
             v.unit,
             v.display_unit,

@@ -290,6 +290,14 @@ pub trait FmuModel: Clone + Default + 'static {
     /// Model Exchange: writes the states' time derivatives into `dx`.
     fn derivatives(&mut self, _dx: &mut [f64]) {}
 
+    /// Model Exchange: acts on the inputs set since the last evaluation, so
+    /// that what follows them algebraically (the outputs they feed through
+    /// to) is consistent with them when it is read: FMI 2.0 and 3.0 let an
+    /// importer read outputs right after setting inputs, with no other call
+    /// between. The same as the derivatives' evaluation does first, so the
+    /// trajectory does not depend on it.
+    fn apply_inputs(&mut self) {}
+
     /// Model Exchange: writes the states' nominal magnitudes into `x`.
     fn nominals(&self, _x: &mut [f64]) {}
 

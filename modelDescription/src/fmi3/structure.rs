@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::variables::ValueReferences;
-use crate::render::opt_list;
+use crate::lexical::opt_list;
 use crate::{DependencyKind, Error, ModelStructure, Unknown};
 
 /// An unknown of FMI 3.0 (`fmi3Unknown`).

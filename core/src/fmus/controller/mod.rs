@@ -9,7 +9,7 @@ mod table;
 use serde::{Deserialize, Serialize};
 
 use crate::control::{CascadedPid, ControlMode, ControlOutput, Gains, Measurement, Setpoints};
-use crate::fmi2::fmu_state::SerializableModel;
+use crate::fmi::fmu_state::SerializableModel;
 use crate::model::{Allocation, EulerAngles, ParamError, ParamWarning, HEXA_X, ROTOR_COUNT};
 use crate::simulator::{check_step, Parameters, SimError};
 use crate::variables::{DefaultExperiment, FmuInfo, Interfaces};

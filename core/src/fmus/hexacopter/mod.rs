@@ -3,7 +3,7 @@
 
 mod table;
 
-use crate::fmi2::fmu_state::SerializableModel;
+use crate::fmi::fmu_state::SerializableModel;
 use crate::fmus::parameters::CONTROL_PERIOD_MIN;
 use crate::fmus::{NO_EARLY_RETURN, NO_EARLY_RETURN_AFTER_UPDATE, NO_INTERMEDIATE_UPDATE};
 use crate::simulator::Simulator;

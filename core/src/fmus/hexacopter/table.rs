@@ -496,7 +496,8 @@ fn surroundings() -> Vec<V> {
                 concat!(
                     "Health of rotor ",
                     $k,
-                    ": fraction of its thrust, drag torque and H-force it still gives (1 intact, 0 lost)"
+                    ": fraction of its propeller left, scaling its thrust, drag torque, H-force and the \
+                     propeller's share of its angular momentum (1 intact, 0 propeller lost, motor turning)"
                 ),
                 |s| s.surroundings.health[$k - 1],
                 |s, x| s.surroundings.health[$k - 1] = x,
@@ -545,6 +546,15 @@ fn airframe_parameters() -> Vec<V> {
             "Rotational inertia of one rotor with its propeller",
             airframe.rotor_inertia
         ),
+        param!(
+            "J_r_motor_fraction",
+            242,
+            "1",
+            "Fraction of J_r in the motor's own spinning parts (bell, magnets, shaft), which keep turning when the \
+             propeller is lost (0: all of J_r is the propeller's)",
+            airframe.motor_inertia_fraction
+        )
+        .range(0.0, 1.0),
         param!(
             "motor_time_constant_up",
             222,
@@ -918,6 +928,10 @@ impl FmuModel for Simulator {
 
     fn derivatives(&mut self, dx: &mut [f64]) {
         dx.copy_from_slice(&Simulator::derivatives(self));
+    }
+
+    fn apply_inputs(&mut self) {
+        Simulator::apply_inputs(self);
     }
 
     fn nominals(&self, x: &mut [f64]) {

@@ -24,7 +24,7 @@ mod table;
 
 use serde::{Deserialize, Serialize};
 
-use crate::fmi2::fmu_state::SerializableModel;
+use crate::fmi::fmu_state::SerializableModel;
 use crate::math;
 use crate::simulator::{check_step, SampleClock, SimError};
 use crate::variables::{DefaultExperiment, FmuInfo, Interfaces};

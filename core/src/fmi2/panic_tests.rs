@@ -3,11 +3,11 @@
 
 use std::ffi::{c_char, c_void, CStr};
 
-use super::guard::guard;
-use super::instance::Instance;
-use super::logger::Logger;
-use super::states::{Interface, State};
-use super::status::Status;
+use crate::fmi::guard::guard;
+use crate::fmi::instance::Instance;
+use crate::fmi::logger::Logger;
+use crate::fmi::states::{Interface, State};
+use crate::fmi::status::Status;
 use crate::fmi2::states::Call;
 use crate::fmi2::types::fmi2Status::{self, fmi2Fatal};
 use crate::fmi2::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2String};
