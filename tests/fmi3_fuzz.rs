@@ -27,7 +27,7 @@
 //! - a legal call with an illegal argument returns fmi3Error;
 //! - "If any function called in super state FMU State Settable returns
 //!   fmi3Error, the FMU enters state Terminated" (2.3): the model follows the
-//!   standard unless `KNOWN` E1 says otherwise;
+//!   standard;
 //! - a legal call with valid arguments returns fmi3OK (fmi3Warning where a
 //!   changed parameter may be implausible), and moves the state as the
 //!   standard says; the FMU's own limits (the README's: work limit, airframe
@@ -46,7 +46,7 @@
 //! Where the FMU disagrees with the standard, `KNOWN` lists the case with a
 //! call sequence that shows it; the model then accepts the FMU's behaviour
 //! there (and counts the case). `FMI3_FUZZ_STRICT=1` (or a list of ids, e.g.
-//! `FMI3_FUZZ_STRICT=E1,T1`) checks the standard instead, and fails.
+//! `FMI3_FUZZ_STRICT=E1,S1`) checks the standard instead, and fails.
 //!
 //! Every run asserts its coverage: every function was called, every one that
 //! can succeed returned fmi3OK, every reachable (interface, state) pair saw
@@ -107,46 +107,20 @@ const REPRO_CALLS: u64 = 30_000;
 /// them); `FMI3_FUZZ_STRICT` checks the standard there instead.
 const KNOWN: &[(&str, &str)] = &[
     (
+        "G1",
+        "Co-Simulation, Step Mode: fmi3SetFloat64(an input), then fmi3GetFloat64 without fmi3DoStep in between: \
+         the standard (4.2: 'Calling fmi3Get{VariableType} is not allowed after fmi3Set{VariableType} without \
+         calling fmi3DoStep in between') expects fmi3Error; returns fmi3OK (and the value set). Kept for \
+         fmu-manipulation-toolbox 2.0's FMI 3.0 container, which sets its embedded FMUs' inputs after \
+         fmi3ExitInitializationMode and reads their outputs before the first fmi3DoStep",
+    ),
+    (
         "S1",
         "Model Exchange: fmi3InstantiateModelExchange, fmi3EnterInitializationMode, fmi3ExitInitializationMode \
          (Event Mode; or then fmi3EnterContinuousTimeMode), fmi3SetFloat64 of a continuous-time state (e.g. x): \
          the standard allows it (2.3 Event Mode: '-- in Model Exchange only -- continuous-time states'; 3.2 \
          Continuous-Time Mode: '... and continuous-time states'): expected fmi3OK, returns fmi3Error (the FMU \
          sets states through fmi3SetContinuousStates only)",
-    ),
-    (
-        "T1",
-        "Model Exchange, Continuous-Time Mode: fmi3SetTime(t0 + 1), fmi3EnterEventMode, fmi3EnterContinuousTimeMode, \
-         fmi3SetTime(t0 + 0.5) (before the last fmi3EnterEventMode; likewise before the second last \
-         fmi3CompletedIntegratorStep or before startTime): the standard (3.2, fmi3SetTime: 'time must be larger or \
-         equal to' each of them) makes it an illegal argument, fmi3Error; returns fmi3OK (only a non-finite time is \
-         refused)",
-    ),
-    (
-        "T2",
-        "Model Exchange, Event Mode (after fmi3ExitInitializationMode): fmi3SetTime(startTime): not among Event Mode's \
-         allowed calls (2.3), expected fmi3Error; returns fmi3OK",
-    ),
-    (
-        "G1",
-        "Co-Simulation, Step Mode: fmi3SetFloat64(an input), then fmi3GetFloat64 without fmi3DoStep in between: \
-         the standard (4.2: 'Calling fmi3Get{VariableType} is not allowed after fmi3Set{VariableType} without \
-         calling fmi3DoStep in between') expects fmi3Error; returns fmi3OK (and the value set)",
-    ),
-    (
-        "G2",
-        "Model Exchange: fmi3GetNumberOfContinuousStates or fmi3GetNumberOfEventIndicators in Initialization Mode, \
-         Continuous-Time Mode or Terminated (e.g. fmi3InstantiateModelExchange, fmi3EnterInitializationMode, \
-         fmi3GetNumberOfContinuousStates): the standard lists them in Instantiated and Event Mode only (2.3), \
-         expected fmi3Error; returns fmi3OK",
-    ),
-    (
-        "C1",
-        "the Clock functions (fmi3Get/SetClock, fmi3Get/SetIntervalDecimal/Fraction, fmi3Get/SetShiftDecimal/Fraction) \
-         with nValueReferences = 0 return fmi3OK in every state (e.g. fmi3InstantiateCoSimulation, \
-         fmi3GetClock(n = 0) in Instantiated); the standard allows fmi3Get/SetClock in Event Mode only, \
-         fmi3GetInterval*/fmi3SetInterval* in Initialization and Event Mode, fmi3Get/SetShift* in Initialization \
-         Mode (2.2.9, 2.3): expected fmi3Error. (With value references, every call is refused: no clocks.)",
     ),
 ];
 
@@ -436,16 +410,6 @@ fn standard_allows(f: F, kind: Kind, st: St) -> bool {
         GetOutputDerivatives => !me && matches!(st, Step | Terminated),
         DoStep => !me && st == Step,
         _ => unreachable!("{f:?}"),
-    }
-}
-
-/// Where the FMU allows a call that the standard does not (KNOWN T2, G2, C1).
-fn deviation(f: F, kind: Kind, st: St) -> Option<&'static str> {
-    match (f, kind, st) {
-        (SetTime, Kind::Me, St::Event) => Some("T2"),
-        (GetNumberOfContinuousStates | GetNumberOfEventIndicators, Kind::Me, _) => Some("G2"),
-        _ if CLOCKS.contains(&f) => Some("C1"),
-        _ => None,
     }
 }
 
@@ -786,12 +750,6 @@ impl Fuzz {
         };
         let mut legal = standard_allows(f, kind, st);
         let mut why = format!("{} is not allowed in {st:?} ({kind:?})", f.name());
-        if let Some(id) = deviation(f, kind, st).filter(|_| !legal) {
-            self.known(id);
-            if !self.strict(id) {
-                legal = true;
-            }
-        }
         // 4.2, Step Mode: "Calling fmi3Get{VariableType} is not allowed after
         // fmi3Set{VariableType} without calling fmi3DoStep in between."
         if legal && f.is_get() && kind == Kind::Cs && st == St::Step && set_since_step {
@@ -2676,23 +2634,20 @@ impl Fuzz {
         ));
         // SAFETY: a live instance.
         let status = unsafe { fmi3SetTime(c, time) };
-        let mut expect = illegal.unwrap_or_else(|| {
+        let expect = illegal.unwrap_or_else(|| {
             if !time.is_finite() {
                 Expect::refusal("time not finite", &["time"])
             } else if time < earliest {
-                Expect::error("before startTime, the last fmi3EnterEventMode or the second last fmi3CompletedIntegratorStep")
+                Expect::refusal(
+                    "before startTime, the last fmi3EnterEventMode or the second last fmi3CompletedIntegratorStep",
+                    &["time =", "is before"],
+                )
             } else {
                 Expect::ok()
             }
         });
-        let back = expect.why.starts_with("before startTime");
-        if back {
+        if expect.why.starts_with("before startTime") {
             self.reach("fmi3SetTime went back before an event or integrator step");
-            if !self.strict("T1") {
-                // The FMU only checks that the time is finite (KNOWN T1).
-                self.known("T1");
-                expect = Expect::ok();
-            }
         }
         self.check(SetTime, Some(i), status, &expect);
         if status == S::OK {

@@ -469,9 +469,10 @@ fn every_defect_is_named() {
     assert!(deserialize_error(&blob[..10]).contains("truncated"));
     assert!(deserialize_error(&blob[..blob.len() - 1]).contains("truncated"));
 
-    // Version 1 (before the vehicle's rotor states, surroundings and IMU) and
-    // a version from the future are both refused by number.
-    for other in [1u32, 3] {
+    // Versions 1 (before the vehicle's rotor states, surroundings and IMU)
+    // and 2 (before FMI 3.0's record of earlier calls) and a version from the
+    // future are all refused by number.
+    for other in [1u32, 2, 4] {
         let mut version = blob.clone();
         version[8..12].copy_from_slice(&other.to_le_bytes());
         reseal(&mut version);
@@ -522,8 +523,11 @@ fn every_defect_is_named() {
     assert!(message.contains("does not decode"), "{message}");
     let message = deserialize_error(&with_payload(&[payload, &[7]].concat()));
     assert!(message.contains("left over"), "{message}");
-    // The FMU state's fields after the model: state, interface, start, stop, flag.
-    let tail = 1 + 1 + 8 + 9 + 1;
+    // The FMU state's fields after the model: state, interface, start, stop,
+    // flag, and the record of earlier calls (last event, two integrator
+    // steps).
+    let history = 8 + 16;
+    let tail = 1 + 1 + 8 + 9 + 1 + history;
     let mut bad_state = payload.to_vec();
     bad_state[payload_len - tail] = 42;
     let message = deserialize_error(&with_payload(&bad_state));
@@ -536,6 +540,13 @@ fn every_defect_is_named() {
     nan_time[payload_len - tail + 2..payload_len - tail + 10].copy_from_slice(&f64::NAN.to_le_bytes());
     let message = deserialize_error(&with_payload(&nan_time));
     assert!(message.contains("start time NaN"), "{message}");
+    let mut nan_event = payload.to_vec();
+    nan_event[payload_len - history..payload_len - history + 8].copy_from_slice(&f64::NAN.to_le_bytes());
+    let message = deserialize_error(&with_payload(&nan_event));
+    assert!(
+        message.contains("the time NaN of an earlier call is not a time"),
+        "{message}"
+    );
 }
 
 #[test]

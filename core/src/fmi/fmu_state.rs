@@ -9,16 +9,17 @@
 //! which belong to the instance and never change. A snapshot taken from one
 //! instance may be set into another instance of the same FMU.
 //!
-//! # Byte format, version 2
+//! # Byte format, version 3
 //!
-//! Version 2 (the vehicle's rotor states, surroundings, IMU and sample
-//! clocks) replaced version 1, whose payload it cannot decode: a version-1
-//! state is refused with its version named.
+//! Version 3 (FMI 3.0's record of earlier calls, [`CallHistory`]) replaced
+//! version 2 (the vehicle's rotor states, surroundings, IMU and sample
+//! clocks), which replaced version 1; it decodes neither payload, so an
+//! older state is refused with its version named.
 //!
 //! | offset | bytes | content |
 //! |---|---|---|
 //! | 0 | 8 | magic `b"HEXAFMU\0"` |
-//! | 8 | 4 | format version, u32 little-endian (2) |
+//! | 8 | 4 | format version, u32 little-endian (3) |
 //! | 12 | 8 | payload length P, u64 little-endian |
 //! | 20 | 4 | GUID length G, u32 little-endian |
 //! | 24 | G | the GUID of the FMU that saved it, UTF-8 |
@@ -36,6 +37,7 @@
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
+use super::call_history::CallHistory;
 use super::instance::{error, CallResult, Failure, Instance};
 use super::states::{Interface, State};
 use super::status::Status;
@@ -44,7 +46,7 @@ use crate::variables::{Access, FmuModel};
 /// First bytes of every serialized FMU state.
 pub const MAGIC: [u8; 8] = *b"HEXAFMU\0";
 /// Version of the byte format written, and the only one read.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 /// Bytes before the GUID: magic, version, payload length, GUID length.
 pub const HEADER_LEN: usize = 24;
 /// Bytes of the trailing checksum.
@@ -71,6 +73,7 @@ pub struct FmuState<M> {
     start_time: f64,
     stop_time: Option<f64>,
     parameters_changed: bool,
+    history: CallHistory,
 }
 
 impl<M> FmuState<M> {
@@ -117,7 +120,7 @@ impl<M> FmuState<M> {
                 ));
             }
         }
-        Ok(())
+        self.history.check()
     }
 }
 
@@ -159,6 +162,7 @@ impl<M: SerializableModel> Instance<M> {
             start_time,
             stop_time,
             parameters_changed,
+            history,
         } = self;
         FmuState {
             model: model.clone(),
@@ -167,6 +171,7 @@ impl<M: SerializableModel> Instance<M> {
             start_time: *start_time,
             stop_time: *stop_time,
             parameters_changed: *parameters_changed,
+            history: *history,
         }
     }
 
@@ -180,6 +185,7 @@ impl<M: SerializableModel> Instance<M> {
             start_time,
             stop_time,
             parameters_changed,
+            history,
         } = saved;
         if *interface != self.interface {
             return Err(error(format!(
@@ -192,6 +198,7 @@ impl<M: SerializableModel> Instance<M> {
         self.start_time = *start_time;
         self.stop_time = *stop_time;
         self.parameters_changed = *parameters_changed;
+        self.history = *history;
         Ok(Status::OK)
     }
 

@@ -3,6 +3,7 @@
 //! strings by the version's `ffi` before anything here runs; the standard's
 //! checks common to FMI 2.0 and 3.0 are here, once.
 
+use super::call_history::CallHistory;
 use super::logger::{Category, Logger};
 use super::shared::SharedTable;
 use super::states::{CallTable, Interface, State, Version};
@@ -50,6 +51,8 @@ pub struct Instance<M: FmuModel> {
     pub(crate) stop_time: Option<f64>,
     /// A parameter changed since the model was last initialized.
     pub(crate) parameters_changed: bool,
+    /// The earlier calls FMI 3.0's rule on fmi3SetTime looks back on.
+    pub(crate) history: CallHistory,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -69,6 +72,7 @@ impl<M: FmuModel> Instance<M> {
             start_time: 0.0,
             stop_time: None,
             parameters_changed: true,
+            history: CallHistory::default(),
         }
     }
 
@@ -166,6 +170,7 @@ impl<M: FmuModel> Instance<M> {
         self.start_time = 0.0;
         self.stop_time = None;
         self.parameters_changed = true;
+        self.history = CallHistory::default();
         Ok(Status::OK)
     }
 

@@ -5,6 +5,7 @@
 
 pub mod c_args;
 pub mod c_calls;
+pub mod call_history;
 pub mod directional;
 pub mod fmu_state;
 pub mod guard;

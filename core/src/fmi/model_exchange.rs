@@ -3,7 +3,7 @@
 //! event iterations.
 
 use super::instance::{error, CallResult, Failure, Instance};
-use super::states::State;
+use super::states::{State, Version};
 use super::status::Status;
 use crate::variables::FmuModel;
 
@@ -29,6 +29,7 @@ fn check_length(what: &str, given: usize, expected: usize) -> Result<(), Failure
 impl<M: FmuModel> Instance<M> {
     /// fmi2EnterEventMode.
     pub fn enter_event_mode(&mut self) -> CallResult {
+        self.history.entered_event_mode(self.model.time());
         self.state = State::EventMode;
         Ok(Status::OK)
     }
@@ -52,13 +53,21 @@ impl<M: FmuModel> Instance<M> {
     /// enter event mode, which is never needed (no step events; nor does the
     /// model ask to terminate).
     pub fn completed_integrator_step(&mut self) -> Result<bool, Failure> {
+        self.history.completed_integrator_step(self.model.time());
         Ok(false)
     }
 
-    /// fmi2SetTime.
+    /// fmi2SetTime, fmi3SetTime; FMI 3.0's time may not go back before
+    /// the calls of
+    /// [`CallHistory::why_not_time`](super::call_history::CallHistory::why_not_time).
     pub fn set_time(&mut self, time: f64) -> CallResult {
         if !time.is_finite() {
             return Err(error(format!("time = {time} is not finite")));
+        }
+        if self.version() == Version::Fmi3 {
+            if let Some(why) = self.history.why_not_time(time, self.start_time) {
+                return Err(error(why));
+            }
         }
         self.model.set_time(time);
         Ok(Status::OK)

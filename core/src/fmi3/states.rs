@@ -172,27 +172,31 @@ impl Call {
             Self::EnterConfigurationMode => mask(&[Instantiated, EventMode, StepComplete]),
             // Configuration Mode is never entered.
             Self::ExitConfigurationMode => 0,
-            // No clocks: the calls run, and refuse every value reference.
-            Self::GetClock
-            | Self::SetClock
-            | Self::GetIntervalDecimal
+            // No clocks: in the states the standard allows them in for some
+            // kind of clock (2.2.9, 2.3), the calls run and refuse every
+            // value reference.
+            Self::GetClock | Self::SetClock => mask(&[EventMode]),
+            Self::GetIntervalDecimal
             | Self::GetIntervalFraction
-            | Self::GetShiftDecimal
-            | Self::GetShiftFraction
             | Self::SetIntervalDecimal
-            | Self::SetIntervalFraction
+            | Self::SetIntervalFraction => mask(&[InitializationMode, EventMode]),
+            Self::GetShiftDecimal
+            | Self::GetShiftFraction
             | Self::SetShiftDecimal
-            | Self::SetShiftFraction => ALL_BUT_FATAL,
+            | Self::SetShiftFraction => mask(&[InitializationMode]),
             Self::EvaluateDiscreteStates | Self::UpdateDiscreteStates => mask(&[EventMode]),
             Self::EnterContinuousTimeMode => mask(&[EventMode]),
             Self::CompletedIntegratorStep => mask(&[ContinuousTimeMode]),
-            Self::SetTime => mask(&[EventMode, ContinuousTimeMode]),
+            // Not in Event Mode: time advances between events (3.2.1).
+            Self::SetTime => mask(&[ContinuousTimeMode]),
             Self::SetContinuousStates => mask(&[ContinuousTimeMode]),
             Self::GetContinuousStateDerivatives
             | Self::GetEventIndicators
             | Self::GetContinuousStates
             | Self::GetNominalsOfContinuousStates => ME_VALUES,
-            Self::GetNumberOfEventIndicators | Self::GetNumberOfContinuousStates => ALL_BUT_FATAL,
+            Self::GetNumberOfEventIndicators | Self::GetNumberOfContinuousStates => {
+                mask(&[Instantiated, EventMode])
+            }
             // Only from Co-Simulation's Event Mode, which is not offered:
             // the call runs where the standard allows it and is refused.
             Self::EnterStepMode => mask(&[InitializationMode, EventMode]),
