@@ -341,3 +341,19 @@ def test_a_flight_with_an_event_counts_from_it_by_default():
 def test_a_bad_metrics_key_is_refused_when_the_study_is_read(tmp_path, line, message):
     with pytest.raises(ValueError, match=re.escape(message)):
         st.load_study(approach_study(tmp_path, line + "\n"))
+
+
+def test_the_throughput_bench_closes_its_clusters_quietly(fmu_path):
+    """benches/study_throughput.py starts and closes a one-worker and a
+    two-worker LocalCluster: its output holds its figures and nothing else,
+    no Dask traceback (a CommClosedError was once printed at the close of the
+    one-worker cluster: the client is closed before the cluster)."""
+    import subprocess
+    done = subprocess.run([sys.executable, str(ROOT / "benches" / "study_throughput.py"), str(fmu_path), "4"],
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    noise = [line for line in (done.stdout + done.stderr).splitlines()
+             if re.search(r"traceback|error|warning", line, re.I)]
+    assert noise == []
+    assert re.search(r"1 worker\(s\): 4 flights in [0-9.]+ s", done.stdout), done.stdout
+    assert "speed-up of 2 workers over 1" in done.stdout
