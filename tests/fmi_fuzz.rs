@@ -116,14 +116,14 @@ const KNOWN: &[(&str, &str)] = &[
     ),
     (
         "B3",
-        "Model Exchange, control_mode 1 or 2 (or imu_period > 0), where a sample period is below the resolution of the time (e.g. \
+        "Model Exchange, control_mode 1 or 2 (or a sensor period > 0), where a sample period is below the resolution of the time (e.g. \
          startTime 1e15, control_period 1e-3): fmi2NewDiscreteStates returns nextEventTime equal to (or before) \
          the current time, at every event iteration, each running a controller sample; Co-Simulation refuses \
          the same step ('control_period below the resolution of the time')",
     ),
     (
         "B4",
-        "Model Exchange, control_mode 1 or 2 (or imu_period > 0), after fmi2SetTime to a time 2^64 or more sample periods after \
+        "Model Exchange, control_mode 1 or 2 (or a sensor period > 0), after fmi2SetTime to a time 2^64 or more sample periods after \
          startTime (e.g. 2e16 with control_period 1e-3): fmi2NewDiscreteStates returns fmi2OK with nextEventTime \
          = startTime + (2^64 - 1) control_period, before the time; the next fmi2NewDiscreteStates overflows the \
          sample index (u64::MAX + 1): a panic, fmi2Fatal, in a build with overflow checks (the dev profile), a \
@@ -1360,12 +1360,7 @@ impl Fuzz {
                 m.time = m.start;
                 m.clock = m.start;
                 m.x = None;
-                m.init = m.values.as_ref().map(|v| InitInfo {
-                    controlled: v[table.index_of("control_mode")] != 0.0,
-                    period: v[table.index_of("control_period")],
-                    max_step: v[table.index_of("integrator_max_step")],
-                    imu_period: v[table.index_of("imu_period")],
-                });
+                m.init = m.values.as_ref().map(|v| InitInfo::from_values(table, v));
             }
             Terminate => m.st = St::Terminated,
             Reset => *m = Snap::fresh(m.kind, table),
@@ -2309,7 +2304,7 @@ impl Fuzz {
                     if init.sampled() {
                         "sampled"
                     } else {
-                        "mode 0 run without IMU period"
+                        "mode 0 run without sensor periods"
                     }
                 ));
             }

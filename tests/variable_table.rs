@@ -66,7 +66,7 @@ fn start_values_lie_within_their_ranges() {
 /// interface changes it, and then this line with it, deliberately.
 #[test]
 fn guid_is_pinned_to_the_interface() {
-    assert_eq!(guid::<Simulator>(), "{2bf9c54c-e2be-9ba0-05bb-5d08d55b114d}");
+    assert_eq!(guid::<Simulator>(), "{f9f440ff-c0bc-099e-d52f-6fb7a9d99f9d}");
 }
 
 /// FMI 3.0 wants value references unique across all types: each table's

@@ -1,6 +1,6 @@
 //! What one FMU instance simulates: the plant, the optional cascaded PID
-//! sampled on its own clock, their parameters and inputs, and the time.
-//! Knows nothing of FMI.
+//! sampled on its own clock, the sensors sampled on theirs, their parameters
+//! and inputs, and the time. Knows nothing of FMI.
 
 use std::fmt;
 
@@ -12,15 +12,18 @@ use crate::control::{CascadedPid, ControlMode, ControlOutput, Gains, Limits, Mea
 mod clock;
 mod linearization;
 mod model_exchange;
+mod sensors;
 
 pub use clock::{SampleClock, SAMPLE_TOLERANCE};
 pub use linearization::{Tangents, LINEARIZED_INPUT_COUNT, LINEARIZED_OUTPUT_COUNT};
 pub use model_exchange::{EventUpdate, EVENT_INDICATOR_COUNT};
+pub use sensors::Sensor;
+use sensors::{check_sensors, Sensors};
 
-use crate::model::rigid_body::rotation_matrix;
 use crate::model::{
-    integrator::for_each_substep, Airframe, EulerAngles, Hexacopter, Imu, ImuParams, ImuReading, ParamError,
-    ParamWarning, RigidBodyState, RotorSpeedError, Surroundings, DEFAULT_MAX_STEP, ROTOR_COUNT,
+    integrator::for_each_substep, Airframe, BarometerParams, EulerAngles, GpsParams, Hexacopter, ImuParams,
+    MagnetometerParams, ParamError, ParamWarning, RigidBodyState, RotorSpeedError, Surroundings,
+    DEFAULT_MAX_STEP, ROTOR_COUNT,
 };
 
 /// Parameters, fixed at initialization unless noted.
@@ -54,8 +57,14 @@ pub struct Parameters {
     /// Whether the internal controller knows the rotor health (perfect fault
     /// detection) and allocates around a lost rotor.
     pub fault_detection: bool,
-    /// The IMU.
+    /// The IMU; its `seed` seeds every sensor's noise.
     pub imu: ImuParams,
+    /// The GPS.
+    pub gps: GpsParams,
+    /// The barometer.
+    pub barometer: BarometerParams,
+    /// The magnetometer.
+    pub magnetometer: MagnetometerParams,
 }
 
 impl Default for Parameters {
@@ -75,6 +84,9 @@ impl Default for Parameters {
             control_period: DEFAULT_SAMPLE_PERIOD,
             fault_detection: true,
             imu: ImuParams::default(),
+            gps: GpsParams::default(),
+            barometer: BarometerParams::default(),
+            magnetometer: MagnetometerParams::default(),
         }
     }
 }
@@ -171,11 +183,8 @@ pub struct Simulator {
     control: ControlOutput,
     /// The controller's instants (modes 1, 2).
     controller_clock: SampleClock,
-    imu: Imu,
-    /// The IMU's instants, when it has a period of its own.
-    imu_clock: Option<SampleClock>,
-    /// Time of the IMU's last sample (s).
-    imu_time: f64,
+    /// The IMU, GPS, barometer and magnetometer, with their clocks.
+    sensors: Sensors,
     time: f64,
     /// Model Exchange: whether the ground holds the vehicle (switched at events).
     on_ground: bool,
@@ -194,9 +203,7 @@ impl Default for Simulator {
             controller,
             control: ControlOutput::default(),
             controller_clock: SampleClock::new(0.0, params.control_period),
-            imu: Imu::new(params.imu),
-            imu_clock: None,
-            imu_time: 0.0,
+            sensors: Sensors::new(&params, 0.0, 1.0),
             time: 0.0,
             on_ground: false,
         }
@@ -254,7 +261,7 @@ fn build(params: &Parameters) -> Result<Built, ParamError> {
             return Err(ParamError::NotPositive { name, value });
         }
     }
-    check_imu(&params.imu)?;
+    check_sensors(params)?;
     let [roll, pitch, yaw] = params.attitude0;
     let state = RigidBodyState {
         attitude: EulerAngles { roll, pitch, yaw }.to_quaternion(),
@@ -288,27 +295,6 @@ fn build(params: &Parameters) -> Result<Built, ParamError> {
     Ok(((plant, controller), warnings))
 }
 
-fn check_imu(imu: &ImuParams) -> Result<(), ParamError> {
-    let named = [
-        ("imu_period", imu.period),
-        ("accel_noise_density", imu.accel.density),
-        ("gyro_noise_density", imu.gyro.density),
-        ("accel_bias_random_walk", imu.accel.bias_random_walk),
-        ("gyro_bias_random_walk", imu.gyro.bias_random_walk),
-        ("accel_turn_on_bias", imu.accel.turn_on_bias),
-        ("gyro_turn_on_bias", imu.gyro.turn_on_bias),
-    ];
-    for (name, value) in named {
-        if !value.is_finite() {
-            return Err(ParamError::NotFinite { name, value });
-        }
-        if value < 0.0 {
-            return Err(ParamError::Negative { name, value });
-        }
-    }
-    Ok(())
-}
-
 impl Simulator {
     /// Builds the plant and the controller from the parameters and starts the
     /// clocks at `start_time` (s); returns warnings about implausible
@@ -324,17 +310,9 @@ impl Simulator {
         // the new plant's: it is told of other surroundings with the plant.
         self.apply_surroundings();
         self.on_ground = self.params.ground_contact && self.plant.is_held_by_ground();
-        // The IMU reads once at the start; with a period of its own it then
-        // samples at start + k period, k >= 1.
-        let period = self.params.imu.period;
-        self.imu = Imu::new(self.params.imu);
-        self.imu_time = start_time;
-        self.imu.sample(&self.imu_truth(), period);
-        self.imu_clock = (period > 0.0).then(|| {
-            let mut clock = SampleClock::new(start_time, period);
-            clock.tick();
-            clock
-        });
+        // The sensors read once at the start; with a period of their own they
+        // then sample at start + k period, k >= 1.
+        self.start_sensors(start_time);
         Ok(warnings)
     }
 
@@ -343,17 +321,17 @@ impl Simulator {
     /// modes 1 and 2 the controller runs at every sample instant in
     /// [time, time + h) and its rotor speeds are held until the next one, so
     /// the trajectory does not depend on how the caller splits time into
-    /// steps. The IMU samples at its own instants in (time, time + h], or at
-    /// the end of the step when it has no period. A refused step changes nothing.
+    /// steps. Each sensor samples at its own instants in (time, time + h], or
+    /// at the end of the step when it has no period and is noisy. A refused
+    /// step changes nothing.
     pub fn step(&mut self, time: f64, h: f64) -> Result<(), SimError> {
         let end = time + h;
         let controlled = self.is_controlled();
-        let clocks = [controlled.then_some(self.controller_clock), self.imu_clock];
-        let samples: f64 = clocks.iter().flatten().map(|c| c.count_in(h)).sum();
+        let samples: f64 = self.clocks(controlled).map(|c| c.count_in(h)).sum();
         // The plant's own step, which its sub-steps take, and the ramp's:
         // the same in every run, but not in an FMU state crafted from bytes.
         let work = h / self.params.max_step.min(self.plant.max_step()) + samples;
-        check_step(h, end, work, clocks.iter().flatten())?;
+        check_step(h, end, work, self.clocks(controlled))?;
         // Some slope != 0.0 exactly when their bits, sign bits shifted out,
         // are not all zero: one branch-free test of the six.
         let slopes = self
@@ -382,12 +360,9 @@ impl Simulator {
         if controlled {
             self.controller_clock.skip_missed(time);
         }
-        if let Some(clock) = &mut self.imu_clock {
-            clock.skip_missed(time);
-        }
-        match clocks
-            .iter()
-            .flatten()
+        self.sensors.skip_missed(time);
+        match self
+            .clocks(controlled)
             .map(SampleClock::tolerance)
             .reduce(f64::min)
         {
@@ -398,20 +373,18 @@ impl Simulator {
                 // the start of the next step, after the importer has set that
                 // step's inputs.
                 while t < end - tolerance {
-                    // At a common instant the IMU reads first, the forces
-                    // up to the instant, as it does at a step's end.
-                    if self.imu_clock.is_some_and(|c| c.is_due(t)) {
-                        self.sample_imu(t);
+                    // At a common instant the sensors read first, the forces
+                    // up to the instant, as they do at a step's end.
+                    if let Some(sensor) = self.sensors.due(t) {
+                        self.sample_sensor(sensor, t);
                         continue;
                     }
                     if controlled && self.controller_clock.is_due(t) {
                         self.sample(t - time);
                         continue;
                     }
-                    let clocks = [controlled.then_some(self.controller_clock), self.imu_clock];
-                    let target = clocks
-                        .iter()
-                        .flatten()
+                    let target = self
+                        .clocks(controlled)
                         .map(|c| (c.next_time(), c.tolerance()))
                         .filter(|&(next, tolerance)| next < end - tolerance)
                         .map(|(next, _)| next)
@@ -422,15 +395,9 @@ impl Simulator {
             }
         }
         self.time = end;
-        // The IMU's instant at the step's end is served now, from the state it
-        // measures (the controller's waits for the next step's inputs).
-        let imu_due = match self.imu_clock {
-            Some(clock) => clock.is_due(end),
-            None => !self.params.imu.is_ideal(),
-        };
-        if imu_due {
-            self.sample_imu(end);
-        }
+        // The sensors' instants at the step's end are served now, from the
+        // state they measure (the controller's waits for the next step's inputs).
+        self.sample_due_sensors(end, false);
         self.on_ground = self.params.ground_contact && self.plant.is_held_by_ground();
         Ok(())
     }
@@ -468,6 +435,15 @@ impl Simulator {
         {
             self.controller.set_rotor_health(&self.surroundings.health);
         }
+    }
+
+    /// The clocks that run: the controller's (when `controlled`) and the
+    /// sensors' with a period.
+    fn clocks(&self, controlled: bool) -> impl Iterator<Item = &SampleClock> {
+        controlled
+            .then_some(&self.controller_clock)
+            .into_iter()
+            .chain(self.sensors.clocks())
     }
 
     /// Whether the controller runs (modes 1 and 2).
@@ -508,37 +484,6 @@ impl Simulator {
         self.controller_clock.tick();
     }
 
-    /// What an ideal IMU reads now: the specific force `Q^T (dv/dt - G)` and
-    /// the body rates; on the ground that holds the vehicle, dv/dt = 0.
-    fn imu_truth(&self) -> ImuReading {
-        let s = self.plant.state();
-        let g = self.params.airframe.g;
-        let held = self.plant.is_held_by_ground();
-        let acceleration = if held {
-            Vector3::zeros()
-        } else {
-            self.plant.state_derivative().velocity
-        };
-        ImuReading {
-            accel: rotation_matrix(&s.attitude).transpose() * (acceleration + Vector3::new(0.0, 0.0, g)),
-            gyro: s.rates,
-        }
-    }
-
-    /// One IMU sample at time `t` (s).
-    fn sample_imu(&mut self, t: f64) {
-        let truth = self.imu_truth();
-        let dt = match self.imu_clock {
-            Some(clock) => clock.period(),
-            None => t - self.imu_time,
-        };
-        self.imu.sample(&truth, dt);
-        self.imu_time = t;
-        if let Some(clock) = &mut self.imu_clock {
-            clock.tick();
-        }
-    }
-
     /// Changes gains (tunable parameters) between samples.
     pub fn set_gains(&mut self, change: impl FnOnce(&mut Gains)) {
         change(&mut self.params.gains);
@@ -552,11 +497,11 @@ impl Simulator {
 
     /// Checks the sample clocks of a simulator decoded from bytes (an FMU
     /// state), the controller's period at least `control_period_min` (s):
-    /// see [`SampleClock::check`]. The IMU's may be any above 0, as its
-    /// parameter.
+    /// see [`SampleClock::check`]. The sensors' may be any above 0, as their
+    /// parameters.
     pub fn check_clocks(&self, control_period_min: f64) -> Result<(), String> {
         self.controller_clock.check("controller", control_period_min)?;
-        self.imu_clock.map_or(Ok(()), |clock| clock.check("IMU", 0.0))
+        self.sensors.check_clocks()
     }
 
     /// The plant.
@@ -578,21 +523,6 @@ impl Simulator {
     /// sample and in mode 0).
     pub fn control(&self) -> &ControlOutput {
         &self.control
-    }
-
-    /// The IMU's reading: its last sample, or, ideal and without a period of
-    /// its own, the true values now (nothing to draw, so nothing to store).
-    pub fn imu_reading(&self) -> ImuReading {
-        if self.imu_clock.is_none() && self.params.imu.is_ideal() {
-            self.imu_truth()
-        } else {
-            *self.imu.reading()
-        }
-    }
-
-    /// The IMU (its biases and noise state).
-    pub fn imu(&self) -> &Imu {
-        &self.imu
     }
 
     /// Speed of the air relative to the body, |v - wind| (m/s).

@@ -344,8 +344,9 @@ pub struct InitInfo {
     pub period: f64,
     /// RK4 sub-step (s).
     pub max_step: f64,
-    /// IMU sample period (s); 0: no clock of its own.
-    pub imu_period: f64,
+    /// Sample periods (s) of the IMU, GPS, barometer and magnetometer; 0: no
+    /// clock of its own.
+    pub sensor_periods: [f64; 4],
 }
 
 impl InitInfo {
@@ -353,8 +354,13 @@ impl InitInfo {
         controlled: true,
         period: 1e-5,
         max_step: 1e-6,
-        imu_period: 1e-6,
+        sensor_periods: [1e-6, 0.0, 0.0, 0.0],
     };
+
+    /// The periods of the sensors that have a clock (s).
+    fn sensor_clocks(&self) -> impl Iterator<Item = f64> + '_ {
+        self.sensor_periods.iter().copied().filter(|&p| p > 0.0)
+    }
 
     /// The shortest period of the sample clocks that run (s).
     pub fn event_period(&self) -> f64 {
@@ -363,35 +369,26 @@ impl InitInfo {
         } else {
             f64::INFINITY
         };
-        let imu = if self.imu_period > 0.0 {
-            self.imu_period
-        } else {
-            f64::INFINITY
-        };
-        controller.min(imu)
+        self.sensor_clocks().fold(controller, f64::min)
     }
 
-    /// Whether time events come (the controller's or the IMU's samples).
+    /// Whether time events come (the controller's or the sensors' samples).
     pub fn sampled(&self) -> bool {
-        self.controlled || self.imu_period > 0.0
+        self.controlled || self.sensor_clocks().next().is_some()
     }
 
     /// Whether a step ending at `end` is refused because a sample period is
     /// below the resolution of the time there.
     pub fn unresolved_at(&self, end: f64) -> bool {
         let unresolved = |period: f64| (end + period) - end <= 0.5 * period;
-        (self.controlled && unresolved(self.period)) || (self.imu_period > 0.0 && unresolved(self.imu_period))
+        (self.controlled && unresolved(self.period)) || self.sensor_clocks().any(unresolved)
     }
 
     /// The work of a step of `h` seconds as the README counts it: RK4
-    /// sub-steps plus controller samples.
+    /// sub-steps plus controller and sensor samples.
     pub fn work(&self, h: f64) -> f64 {
-        let imu = if self.imu_period > 0.0 {
-            h / self.imu_period
-        } else {
-            0.0
-        };
-        h / self.max_step + if self.controlled { h / self.period } else { 0.0 } + imu
+        let sensors: f64 = self.sensor_clocks().map(|period| h / period).sum();
+        h / self.max_step + if self.controlled { h / self.period } else { 0.0 } + sensors
     }
 }
 
@@ -514,7 +511,8 @@ impl InitInfo {
             controlled: values[table.index_of("control_mode")] != 0.0,
             period: values[table.index_of("control_period")],
             max_step: values[table.index_of("integrator_max_step")],
-            imu_period: values[table.index_of("imu_period")],
+            sensor_periods: ["imu_period", "gps_period", "baro_period", "mag_period"]
+                .map(|name| values[table.index_of(name)]),
         }
     }
 }

@@ -530,8 +530,8 @@ Newton-Euler rigid body, six fixed-pitch rotors with thrust <code>T_i = C_T w_i^
 <code>[0, motor_speed_max]</code>, and flat ground at z = 0. An optional cascaded PID controller (paper
 section 4) flies it from attitude or position set points. Beyond the paper, each off by default so that
 the defaults are the paper's model: motor lag (the rotor speeds become states), quadratic body drag and
-rotor drag in a wind input, external force and torque inputs, rotor health inputs (a lost rotor), and an
-IMU with a seeded noise model. See <code>docs/conventions.md</code> for the equations.</p>
+rotor drag in a wind input, external force and torque inputs, rotor health inputs (a lost rotor), and
+sensors with seeded noise models: an IMU, a GPS, a barometer and a magnetometer. See <code>docs/conventions.md</code> for the equations.</p>
 
 <h2>Interfaces</h2>
 <p>One binary offers both interfaces, in FMI 2.0 and in FMI 3.0:</p>
@@ -540,7 +540,7 @@ IMU with a seeded noise model. See <code>docs/conventions.md</code> for the equa
 <code>integrator_max_step</code> (default 1 ms), the rotor speed commands held over each communication
 step.</li>
 <li><b>Model Exchange</b>: the importer's integrator owns the 19 continuous states (below: the rigid
-body's 13 and the six rotor speeds, inert without motor lag); the controller's and the IMU's samples
+body's 13 and the six rotor speeds, inert without motor lag); the controller's and the sensors' samples
 are time events and the ground contact is a state event.</li>
 </ul>
 <p>Both can save, restore and serialize the FMU state and give exact directional derivatives; the

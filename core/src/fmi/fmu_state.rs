@@ -11,7 +11,8 @@
 //!
 //! # Byte format, version 3
 //!
-//! Version 3 (FMI 3.0's record of earlier calls, [`CallHistory`]) replaced
+//! Version 3 (the GPS, barometer and magnetometer; FMI 3.0's record of
+//! earlier calls, [`CallHistory`]) replaced
 //! version 2 (the vehicle's rotor states, surroundings, IMU and sample
 //! clocks), which replaced version 1; it decodes neither payload, so an
 //! older state is refused with its version named.

@@ -5,10 +5,22 @@
 //! gives is fixed by this file, not by a dependency's version: a study that
 //! names a seed gets the same flights in every later release. Its state is
 //! plain data, saved with the FMU state, so that a rollback replays the noise.
+//!
+//! Each sensor draws from a stream of its own: the seed's generator jumped
+//! ahead by 2^128 draws once per stream (the xoshiro authors' `jump`), so the
+//! streams never overlap and the IMU's (stream 0, no jump) is the one the
+//! seed always gave.
 
 use serde::{Deserialize, Serialize};
 
 use crate::math;
+
+/// Whether every one of `values` is +-0 (a sensor's noise parameters, all
+/// zero for an ideal sensor): their bits, sign bits shifted out, all zero,
+/// one test instead of a branch each, on the simulator's every step.
+pub fn all_zero<const N: usize>(values: [f64; N]) -> bool {
+    values.iter().fold(0, |bits, v| bits | v.to_bits()) << 1 == 0
+}
 
 /// The generator's whole state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -32,6 +44,42 @@ impl GaussianNoise {
         Self {
             s: [next(), next(), next(), next()],
         }
+    }
+
+    /// Stream `stream` of `seed`: the generator of [`Self::new`] advanced by
+    /// `stream` times 2^128 draws, non-overlapping subsequences of one
+    /// period-2^256 sequence (stream 0 is `new(seed)` itself).
+    pub fn stream(seed: u64, stream: u32) -> Self {
+        let mut g = Self::new(seed);
+        for _ in 0..stream {
+            g.jump();
+        }
+        g
+    }
+
+    /// Advances the state by 2^128 draws: the reference implementation's
+    /// `jump` (xoshiro256plusplus.c), which multiplies the state by the
+    /// polynomial x^(2^128) modulo the generator's characteristic polynomial,
+    /// whose coefficients are these four words.
+    fn jump(&mut self) {
+        const JUMP: [u64; 4] = [
+            0x180e_c6d3_3cfd_0aba,
+            0xd5a6_1266_f0c9_392c,
+            0xa958_2618_e03f_c9aa,
+            0x39ab_dc45_29b1_661c,
+        ];
+        let mut jumped = [0u64; 4];
+        for word in JUMP {
+            for bit in 0..64 {
+                if word & (1 << bit) != 0 {
+                    for (j, s) in jumped.iter_mut().zip(self.s) {
+                        *j ^= s;
+                    }
+                }
+                self.next_u64();
+            }
+        }
+        self.s = jumped;
     }
 
     /// The next 64 random bits (xoshiro256++).
@@ -79,6 +127,29 @@ mod tests {
         let mut g = GaussianNoise { s: [1, 2, 3, 4] };
         let first: Vec<u64> = (0..3).map(|_| g.next_u64()).collect();
         assert_eq!(first, [41943041, 58720359, 3588806011781223]);
+    }
+
+    #[test]
+    fn jump_matches_the_reference_implementation() {
+        // rand_xoshiro 0.6 (a port of the reference C code) from the state
+        // s = {1, 2, 3, 4}: one jump, then three draws; two jumps, one draw.
+        let mut g = GaussianNoise { s: [1, 2, 3, 4] };
+        g.jump();
+        let first: Vec<u64> = (0..3).map(|_| g.next_u64()).collect();
+        assert_eq!(
+            first,
+            [17043750140134683703, 2364973248208838314, 13951431646535487319]
+        );
+        g = GaussianNoise { s: [1, 2, 3, 4] };
+        g.jump();
+        g.jump();
+        assert_eq!(g.next_u64(), 9826989201832135316);
+    }
+
+    #[test]
+    fn stream_zero_is_the_seed_itself() {
+        assert_eq!(GaussianNoise::stream(42, 0), GaussianNoise::new(42));
+        assert_ne!(GaussianNoise::stream(42, 1), GaussianNoise::new(42));
     }
 
     #[test]

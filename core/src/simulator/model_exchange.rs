@@ -1,6 +1,6 @@
 //! The simulator as a Model Exchange model: the importer's integrator owns the
 //! 19 continuous states (the rigid body's 13 and the six rotor speeds); the
-//! controller's and the IMU's samples are time events, and the ground's
+//! controller's and the sensors' samples are time events, and the ground's
 //! touchdown and lift-off are state events.
 //!
 //! The rotor speeds are states whether or not the motors lag (FMI 2.0 fixes
@@ -9,7 +9,7 @@
 //! command, and the states are set to the command at every event iteration
 //! (states change only at events).
 
-use super::{SimError, Simulator};
+use super::{SampleClock, SimError, Simulator};
 use crate::model::{VehicleState, STATE_COUNT, VEHICLE_STATE_COUNT};
 
 /// Number of event indicators: one, for the ground contact.
@@ -20,7 +20,7 @@ pub const EVENT_INDICATOR_COUNT: usize = 1;
 pub struct EventUpdate {
     /// The continuous states were changed (touchdown, quaternion renormalized).
     pub states_changed: bool,
-    /// Time of the next time event (the next controller or IMU sample), if any (s).
+    /// Time of the next time event (the next controller or sensor sample), if any (s).
     pub next_event_time: Option<f64>,
 }
 
@@ -122,26 +122,17 @@ impl Simulator {
         [indicator]
     }
 
-    /// One event iteration at the current time: the controller and the IMU
-    /// sample if due, the ground takes or releases the vehicle, and the
-    /// quaternion is renormalized.
+    /// One event iteration at the current time: the sensors and the
+    /// controller sample if due, the ground takes or releases the vehicle,
+    /// and the quaternion is renormalized.
     pub fn event_update(&mut self) -> EventUpdate {
         let mut states_changed = false;
         let rotors_before = self.plant.vehicle_state().rotors;
         // Normally exactly one sample is due. If the importer jumped over
         // sample instants, each sampled part runs once, at the latest one.
-        // The IMU reads before the controller acts, as in Co-Simulation.
+        // The sensors read before the controller acts, as in Co-Simulation.
         self.apply_inputs();
-        match self.imu_clock {
-            Some(clock) if clock.is_due(self.time) => {
-                if let Some(clock) = &mut self.imu_clock {
-                    clock.catch_up(self.time);
-                }
-                self.sample_imu(self.time);
-            }
-            None if !self.params.imu.is_ideal() => self.sample_imu(self.time),
-            _ => {}
-        }
+        self.sample_due_sensors(self.time, true);
         if self.is_controlled() && self.controller_clock.is_due(self.time) {
             self.controller_clock.catch_up(self.time);
             self.sample(0.0);
@@ -163,14 +154,12 @@ impl Simulator {
             self.plant.set_state_unnormalized(state);
             states_changed = true;
         }
-        let controller = self.is_controlled().then(|| self.controller_clock.next_time());
-        let imu = self.imu_clock.map(|c| c.next_time());
         EventUpdate {
             states_changed,
-            next_event_time: match (controller, imu) {
-                (Some(a), Some(b)) => Some(a.min(b)),
-                (a, b) => a.or(b),
-            },
+            next_event_time: self
+                .clocks(self.is_controlled())
+                .map(SampleClock::next_time)
+                .reduce(f64::min),
         }
     }
 }

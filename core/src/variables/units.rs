@@ -161,4 +161,19 @@ pub const UNITS: &[UnitDef] = &[
         base: None,
         display: &[],
     },
+    UnitDef {
+        name: "Pa",
+        base: Some([1, -1, -2, 0, 0, 0, 0, 0]),
+        display: &[],
+    },
+    UnitDef {
+        name: "Pa/(s.Hz0.5)",
+        base: None,
+        display: &[],
+    },
+    UnitDef {
+        name: "T",
+        base: Some([1, 0, -2, -1, 0, 0, 0, 0]),
+        display: &[("uT", 1e6)],
+    },
 ];

@@ -130,7 +130,7 @@ pub const CAPABILITIES: &[Capability] = &[
         "providesEvaluateDiscreteStates",
         Interfaces::Both,
         false,
-        "The discrete states (the controller's and the IMU's samples) change only at events and inside \
+        "The discrete states (the controller's and the sensors' samples) change only at events and inside \
          fmi3DoStep.",
     )
     .fmi3_only(),
@@ -141,8 +141,8 @@ pub const CAPABILITIES: &[Capability] = &[
         "hasEventMode",
         Interfaces::CoSimulation,
         false,
-        "Co-Simulation has no event mode: the controller's and the IMU's samples fall inside fmi3DoStep on \
-         their own clocks, and no clocks are declared.",
+        "Co-Simulation has no event mode: the controller's and the sensors' samples fall inside fmi3DoStep \
+         on their own clocks, and no clocks are declared.",
     )
     .fmi3_only(),
 ];

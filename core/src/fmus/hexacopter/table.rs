@@ -212,6 +212,7 @@ fn outputs() -> Vec<V> {
         }),
     ]);
     v.extend(imu_outputs());
+    v.extend(sensor_outputs());
     v.push(V::output(
         "airspeed",
         66,
@@ -282,6 +283,68 @@ fn imu_outputs() -> Vec<V> {
         )
         .display("deg/s"),
     ]
+}
+
+/// The GPS's, barometer's and magnetometer's readings and the times of their
+/// samples, held between samples.
+fn sensor_outputs() -> Vec<V> {
+    use crate::simulator::Sensor;
+    /// The outputs of a vector's components (`name offset axis`, the
+    /// offset added to the value reference `$vr`).
+    macro_rules! axes {
+        ([$($name:literal $k:literal $axis:ident),+], $vr:expr, $unit:literal, $what:literal, $frame:expr,
+         |$s:ident| $v:expr) => {
+            [$(V::output(
+                $name,
+                $vr + $k,
+                $unit,
+                format!("{} {}, {}", $what, stringify!($axis), $frame),
+                |$s: &S| $v.$axis,
+            )),+]
+        };
+    }
+    let mut v: Vec<V> = Vec::new();
+    let gps = "earth frame, z up (GPS sample)";
+    v.extend(
+        axes! {["gps_x" 0 x, "gps_y" 1 y, "gps_z" 2 z], 82, "m", "GPS: position", gps,
+        |s| s.gps_reading().position},
+    );
+    v.extend(
+        axes! {["gps_vx" 0 x, "gps_vy" 1 y, "gps_vz" 2 z], 85, "m/s", "GPS: velocity", gps,
+        |s| s.gps_reading().velocity},
+    );
+    /// The time of a sensor's latest sample.
+    macro_rules! sample_time {
+        ($name:literal, $vr:expr, $sensor:ident, $desc:literal) => {
+            V::output($name, $vr, "s", $desc, |s| s.sample_time(Sensor::$sensor))
+        };
+    }
+    v.push(sample_time!(
+        "gps_sample_time",
+        88,
+        Gps,
+        "Time of the GPS's latest sample (held through an outage, gps_available < 0.5)"
+    ));
+    v.extend([
+        V::output(
+            "baro_altitude",
+            89,
+            "m",
+            "Barometer: altitude above the ground (z = 0) from the ISA pressure it measures (barometer sample)",
+            |s| s.baro_altitude(),
+        ),
+        sample_time!("baro_sample_time", 90, Barometer, "Time of the barometer's latest sample"),
+    ]);
+    let mag = axes! {["mag_x" 0 x, "mag_y" 1 y, "mag_z" 2 z], 91, "T", "Magnetometer: field",
+    "body frame (magnetometer sample)", |s| s.mag_reading()};
+    v.extend(mag.map(|v| v.display("uT")));
+    v.push(sample_time!(
+        "mag_sample_time",
+        94,
+        Magnetometer,
+        "Time of the magnetometer's latest sample"
+    ));
+    v.into_iter().map(V::discrete).collect()
 }
 
 /// The rotor speeds as continuous states (Model Exchange) and their derivatives.
@@ -513,6 +576,17 @@ fn surroundings() -> Vec<V> {
         health!(5),
         health!(6),
     ]);
+    v.push(
+        V::input(
+            "gps_available",
+            127,
+            "1",
+            "GPS fix: 1 a fix, 0 an outage (below 0.5 the GPS takes no samples and its outputs hold)",
+            |s| s.gps_available(),
+            |s, x| s.set_gps_available(x),
+        )
+        .range(0.0, 1.0),
+    );
     v
 }
 
@@ -704,10 +778,155 @@ fn imu_parameters() -> Vec<V> {
         V::integer_parameter(
             "seed",
             1,
-            "Seed of the IMU noise: the same seed gives the same noise, bit for bit",
+            "Seed of the sensors' noise (IMU, GPS, barometer, magnetometer, each a stream of its own): the same \
+             seed gives the same noise, bit for bit",
             |s| s.params.imu.seed as u32 as i32,
             |s, k| s.params.imu.seed = k as u32 as u64,
         ),
+    ]
+}
+
+fn gps_parameters() -> Vec<V> {
+    vec![
+        param!(
+            "gps_period",
+            243,
+            "s",
+            "GPS sample period; 0: sampled at every communication point (Co-Simulation) or event (Model Exchange)",
+            gps.period
+        )
+        .range(0.0, 10.0)
+        .display("ms"),
+        param!(
+            "gps_position_noise_horizontal",
+            244,
+            "m",
+            "GPS white position noise on x and y: standard deviation of each sample",
+            gps.position_noise_horizontal
+        )
+        .at_least(0.0),
+        param!(
+            "gps_position_noise_vertical",
+            245,
+            "m",
+            "GPS white position noise on z: standard deviation of each sample",
+            gps.position_noise_vertical
+        )
+        .at_least(0.0),
+        param!(
+            "gps_velocity_noise_horizontal",
+            246,
+            "m/s",
+            "GPS white velocity noise on vx and vy: standard deviation of each sample",
+            gps.velocity_noise_horizontal
+        )
+        .at_least(0.0),
+        param!(
+            "gps_velocity_noise_vertical",
+            247,
+            "m/s",
+            "GPS white velocity noise on vz: standard deviation of each sample",
+            gps.velocity_noise_vertical
+        )
+        .at_least(0.0),
+        param!(
+            "gps_bias_std",
+            248,
+            "m",
+            "Stationary standard deviation of the GPS's slowly varying position error (first-order Gauss-Markov), \
+             each axis",
+            gps.bias_std
+        )
+        .at_least(0.0),
+        param!(
+            "gps_bias_correlation_time",
+            249,
+            "s",
+            "Correlation time of the GPS's position error: its autocorrelation at a lag s is exp(-s / this)",
+            gps.bias_correlation_time
+        )
+        .at_least(0.0),
+    ]
+}
+
+fn baro_and_mag_parameters() -> Vec<V> {
+    vec![
+        param!(
+            "baro_period",
+            250,
+            "s",
+            "Barometer sample period; 0: sampled at every communication point (Co-Simulation) or event (Model \
+             Exchange)",
+            barometer.period
+        )
+        .range(0.0, 1.0)
+        .display("ms"),
+        param!(
+            "baro_noise",
+            251,
+            "Pa",
+            "Barometer white pressure noise: standard deviation of each sample",
+            barometer.noise
+        )
+        .at_least(0.0),
+        param!(
+            "baro_bias_random_walk",
+            252,
+            "Pa/(s.Hz0.5)",
+            "Barometer pressure bias random walk B: the bias variance grows as B^2 t",
+            barometer.bias_random_walk
+        )
+        .at_least(0.0),
+        param!(
+            "baro_ground_altitude",
+            253,
+            "m",
+            "Altitude of the ground (z = 0) above mean sea level, where the barometer's ISA pressure is taken",
+            barometer.ground_altitude
+        ),
+        param!(
+            "mag_period",
+            254,
+            "s",
+            "Magnetometer sample period; 0: sampled at every communication point (Co-Simulation) or event (Model \
+             Exchange)",
+            magnetometer.period
+        )
+        .range(0.0, 1.0)
+        .display("ms"),
+        param!(
+            "mag_noise",
+            255,
+            "T",
+            "Magnetometer white noise: standard deviation of each sample, each axis",
+            magnetometer.noise
+        )
+        .at_least(0.0)
+        .display("uT"),
+        param!(
+            "mag_field_x",
+            256,
+            "T",
+            "Earth's magnetic field x (north), earth frame (default: WMM2025 at Zurich)",
+            magnetometer.field[0]
+        )
+        .display("uT"),
+        param!(
+            "mag_field_y",
+            257,
+            "T",
+            "Earth's magnetic field y (west), earth frame (default: WMM2025 at Zurich)",
+            magnetometer.field[1]
+        )
+        .display("uT"),
+        param!(
+            "mag_field_z",
+            258,
+            "T",
+            "Earth's magnetic field z (up), earth frame (default: WMM2025 at Zurich)",
+            magnetometer.field[2]
+        )
+        .display("uT"),
     ]
 }
 
@@ -877,6 +1096,8 @@ impl FmuModel for Simulator {
             airframe_parameters(),
             initial_pose_and_solver(),
             imu_parameters(),
+            gps_parameters(),
+            baro_and_mag_parameters(),
             controller_parameters(
                 ControlMode::MotorSpeeds,
                 "0 = motor speeds in (motor_speed_cmd), 1 = attitude + altitude set points (roll_ref, pitch_ref, \
