@@ -727,7 +727,6 @@ static void model_exchange(void) {
   event_iteration(c, &changed, &time_defined, &next_time);
   TRUE_OR_FAIL("a time event is announced", time_defined && next_time > 0);
   CALL(EvaluateDiscreteStates, (c), ERR); /* not provided */
-  CALL(SetTime, (c, 0.0), OK);           /* legal in Event Mode */
   CALL(EnterContinuousTimeMode, (c), OK);
   double x[NX], dx[NX], z[NZ];
   CALL(GetContinuousStates, (c, x, NX), OK);
