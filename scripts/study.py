@@ -622,7 +622,10 @@ def run_study(study_path, fmu_path, out=None, scheduler=None, workers=None, runs
         todo = todo[:max_batches]
     own = None
     if cluster is None and scheduler is None:
-        own = cluster = LocalCluster(n_workers=workers or os.cpu_count(), threads_per_worker=1, processes=processes)
+        # The dashboard on a free port: a second study (or test) beside this
+        # one would otherwise find 8787 taken and warn.
+        own = cluster = LocalCluster(n_workers=workers or os.cpu_count(), threads_per_worker=1, processes=processes,
+                                     dashboard_address=":0")
     timing = {"task_seconds": 0.0, "fmi_seconds": 0.0, "flights": 0, "workers": 0}
     started = time.perf_counter()
     try:

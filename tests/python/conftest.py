@@ -48,7 +48,7 @@ def assert_valgrind_clean(stderr):
 
 def pytest_addoption(parser):
     parser.addoption("--fmu", default=str(ROOT / "target/fmu/Hexacopter.fmu"), help="path of the FMU under test")
-    parser.addoption("--dist", default=str(ROOT / "target/dist"),
+    parser.addoption("--dist-dir", default=str(ROOT / "target/dist"),
                      help="the folder of `cargo xtask dist`: the multi-platform archives (test_platforms.py)")
 
 

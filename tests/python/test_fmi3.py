@@ -226,14 +226,16 @@ def test_fmi3_co_simulation_equals_fmi2(fmu_path, fmi3_path, name):
 
 
 @pytest.mark.parametrize("name", SCENARIOS)
-def test_fmi3_model_exchange_equals_fmi2(fmu_path, fmi3_path, name):
-    """Both integrated by CVode at the same settings, compared at the
-    Co-Simulation output times within the Model Exchange comparison's tolerance."""
+def test_fmi3_model_exchange_agrees_with_co_simulation(fmu_path, fmi3_path, name):
+    """FMI 3.0's Model Exchange integrated by CVode at the settings FMI 2.0's
+    is (test_model_exchange.py), against the FMI 2.0 Co-Simulation run, at
+    its output times, within the same tolerance: so both versions' Model
+    Exchange agree with one reference, without a second, costly CVode run of
+    FMI 2.0 here."""
     s = load(name)
     grid = run(fmu_path, s)
-    fmi2 = at_cs_times(run_model_exchange(fmu_path, s), grid)
     fmi3 = at_cs_times(run_model_exchange(fmi3_path, s), grid)
-    assert_within(fmi3, fmi2, ME_COMPARED, ME_TOLERANCE)
+    assert_within(fmi3, grid, ME_COMPARED, ME_TOLERANCE)
 
 
 def test_fmi3_container_runs_the_closed_loop_as_the_fmi2_container(fmi3_dir):

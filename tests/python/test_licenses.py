@@ -71,7 +71,7 @@ def cargo_tree(package, triple):
 @pytest.fixture(scope="session")
 def folders(fmu_path, fmi3_dir, request):
     """The folders of the archives: {("fmu" | "dist", "fmi2" | "fmi3"): folder}."""
-    dist = pathlib.Path(request.config.getoption("--dist"))
+    dist = pathlib.Path(request.config.getoption("--dist-dir"))
     return {("fmu", "fmi2"): pathlib.Path(fmu_path).parent, ("fmu", "fmi3"): fmi3_dir,
             ("dist", "fmi2"): dist, ("dist", "fmi3"): dist / "fmi3"}
 

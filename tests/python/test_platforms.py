@@ -52,7 +52,7 @@ def pytest_generate_tests(metafunc):
 
 @pytest.fixture(scope="session")
 def dist(request):
-    path = pathlib.Path(request.config.getoption("--dist"))
+    path = pathlib.Path(request.config.getoption("--dist-dir"))
     assert (path / "SHA256SUMS").exists(), f"{path} has no SHA256SUMS: run `cargo xtask dist`"
     return path
 

@@ -150,9 +150,9 @@ fn sweep(args: &[String]) -> Result<(), String> {
 }
 
 /// Every test: the Rust tests, then every platform's build (`dist`), then the
-/// Python tests of the host's FMUs and of the multi-platform archives while
-/// the core unit tests are built for win64 and aarch64 and run under Wine and
-/// QEMU beside them (the Python tests leave the second core mostly idle).
+/// Python tests of the host's FMUs and of the multi-platform archives, one
+/// pytest process per core, while the core unit tests are built for win64
+/// and aarch64 and run under Wine and QEMU beside them.
 fn test() -> Result<(), String> {
     system::ensure(&[
         system::VALGRIND,
@@ -180,9 +180,22 @@ fn test() -> Result<(), String> {
         .map_err(|e| format!("cargo xtask cross-test: {e}"))?;
     let python = python::venv()?;
     let pytest = run(Command::new(python)
-        .args(["-m", "pytest", "tests/python", "-q", "-rs", "--fmu"])
+        // One process per core, each taking whole files (a module's
+        // fixtures, such as the four masters' runs, are then built once).
+        .args([
+            "-m",
+            "pytest",
+            "tests/python",
+            "-q",
+            "-rs",
+            "-n",
+            "auto",
+            "--dist",
+            "loadfile",
+            "--fmu",
+        ])
         .arg(&fmu)
-        .arg("--dist")
+        .arg("--dist-dir")
         .arg(&dist));
     let cross_status = cross.wait().map_err(|e| e.to_string())?;
     let cross_output = std::fs::read_to_string(&cross_log).map_err(|e| e.to_string())?;
