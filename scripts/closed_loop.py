@@ -1,6 +1,7 @@
 """The coupled system (systems/closed_loop.ssp: the hexacopter in mode 0, the
-controller FMU and the wind FMU) run by four independent masters, with the
-same results table for each:
+controller FMU and the wind FMU; systems/closed_loop_sensors.ssp adds the
+estimator FMU, on whose estimate the controller flies) run by four
+independent masters, with the same results table for each:
 
     python scripts/closed_loop.py --master fmpy --ssp systems/closed_loop.ssp --out results
 
@@ -43,6 +44,15 @@ MASTERS = ["fmpy", "libcosim", "ecos", "fmucontainer"]
 RECORDED = ["x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "p", "q", "r"]
 
 
+def recorded(components):
+    """(component, variable, key) of what a run records: the plant's state,
+    and where the system has an estimator its estimate as `estimate.<name>`."""
+    pairs = [("plant", n, n) for n in RECORDED]
+    if "estimator" in components:
+        pairs += [("estimator", n, f"estimate.{n}") for n in RECORDED]
+    return pairs
+
+
 def read_system(ssp):
     """Components of the SSD: {name: (source, {parameter: value})}, the
     parameter set's name, and the fixed step of the OSP annotation."""
@@ -72,7 +82,7 @@ def run_fmpy(ssp, components, set_name, step, stop):
     r = simulate_ssp(str(ssp), stop_time=stop, step_size=step,
                      parameter_set=SimpleNamespace(parameters=parameters))
     # Row k holds the values after the step that starts at its time label.
-    return {"time": r["time"] + step, **{n: r[f"plant.{n}"] for n in RECORDED}}
+    return {"time": r["time"] + step, **{key: r[f"{c}.{n}"] for c, n, key in recorded(components)}}
 
 
 def run_libcosim(ssp, components, set_name, step, stop):
@@ -83,29 +93,39 @@ def run_libcosim(ssp, components, set_name, step, stop):
     directory = tempfile.mkdtemp(prefix="closed-loop-")
     zipfile.ZipFile(ssp).extractall(directory)
     execution = CosimExecution.from_ssp_file(directory, step_size=round(step * 1e9))
-    plant = next(i.index for i in execution.slave_infos() if i.name.decode() == "plant")
-    variables = {v.name.decode(): v.reference for v in execution.slave_variables(plant)}
-    refs = [variables[n] for n in RECORDED]
+    index = {i.name.decode(): i.index for i in execution.slave_infos()}
+    pairs = recorded(components)
+    slaves = sorted({c for c, _, _ in pairs})
+    refs = {}
+    for c in slaves:
+        variables = {v.name.decode(): v.reference for v in execution.slave_variables(index[c])}
+        refs[c] = [variables[n] for s, n, _ in pairs if s == c]
     observer = CosimObserver.create_last_value()
     execution.add_observer(observer)
     steps = round(stop / step)
-    rows = np.empty((steps, len(refs)))
+    rows = {c: np.empty((steps, len(refs[c]))) for c in slaves}
     for k in range(steps):
         assert execution.step(1)
-        rows[k] = observer.last_real_values(plant, refs)
-    return {"time": (np.arange(steps) + 1) * step, **{n: rows[:, i] for i, n in enumerate(RECORDED)}}
+        for c in slaves:
+            rows[c][k] = observer.last_real_values(index[c], refs[c])
+    columns = {}
+    for c in slaves:
+        for i, (_, _, key) in enumerate(p for p in pairs if p[0] == c):
+            columns[key] = rows[c][:, i]
+    return {"time": (np.arange(steps) + 1) * step, **columns}
 
 
 def run_ecos(ssp, components, set_name, step, stop):
     from ecospy import EcosSimulation
     steps = round(stop / step)
-    rows = np.empty((steps, len(RECORDED)))
+    pairs = recorded(components)
+    rows = np.empty((steps, len(pairs)))
     with EcosSimulation(ssp_path=str(ssp), step_size=step) as sim:
         sim.init(parameter_set=set_name)
         for k in range(steps):
             sim.step(1)
-            rows[k] = [sim.get_real(f"plant::{n}") for n in RECORDED]
-    return {"time": (np.arange(steps) + 1) * step, **{n: rows[:, i] for i, n in enumerate(RECORDED)}}
+            rows[k] = [sim.get_real(f"{c}::{n}") for c, n, _ in pairs]
+    return {"time": (np.arange(steps) + 1) * step, **{key: rows[:, i] for i, (_, _, key) in enumerate(pairs)}}
 
 
 def build_container(ssp, components, step, directory, fmi_version=2):
@@ -122,6 +142,12 @@ def build_container(ssp, components, step, directory, fmi_version=2):
         fmu = embedded[pathlib.Path(source).name]
         for name, value in values.items():
             assembly.root.add_start_value(fmu, name, str(int(value) if isinstance(value, bool) else value))
+    if "estimator" in components:
+        # Connected ports are read as `<fmu>.<port>`; the plant's true state,
+        # unconnected beside the estimate, is exposed as container outputs.
+        plant = embedded[pathlib.Path(components["plant"][0]).name]
+        for name in RECORDED[3:]:
+            assembly.root.add_output(plant, name, f"true_{name}")
     assembly.make_fmu(fmi_version=fmi_version)
     return directory / local.with_suffix(".fmu").name
 
@@ -130,11 +156,14 @@ def run_fmucontainer(ssp, components, set_name, step, stop, fmi_version=2):
     from fmpy import simulate_fmu
     directory = tempfile.mkdtemp(prefix="closed-loop-container-")
     container = build_container(ssp, components, step, directory, fmi_version)
-    prefix = pathlib.Path(components["plant"][0]).stem.lower()
+    prefix = {c: pathlib.Path(source).stem.lower() for c, (source, _) in components.items()}
+    names = {key: f"{prefix[c]}.{n}" for c, n, key in recorded(components)}
+    if "estimator" in components:
+        names |= {n: f"true_{n}" for n in RECORDED[3:]}
     r = simulate_fmu(str(container), stop_time=stop, step_size=step, output_interval=step,
-                     output=[f"{prefix}.{n}" for n in RECORDED])
+                     output=list(names.values()))
     # The first row is the initial state; drop it, as the other masters record after each step.
-    return {"time": r["time"][1:], **{n: r[f"{prefix}.{n}"][1:] for n in RECORDED}}
+    return {"time": r["time"][1:], **{key: r[name][1:] for key, name in names.items()}}
 
 
 def run(master, ssp, **options):
@@ -176,6 +205,48 @@ def write_results(result, master, out):
         ("x", "x_ref", 1, "x", "m"), ("y", "y_ref", 1, "y", "m"), ("z", "z_ref", 1, "z", "m"),
         ("roll", None, DEG, "roll", "deg"), ("pitch", None, DEG, "pitch", "deg")])
     plot_error(r, out / "tracking_error.png", f"Closed loop through {master}: tracking error")
+    if "estimate.x" in result:
+        plot_estimate(result, out / "estimate.png", f"Closed loop on estimates through {master}")
+
+
+def estimation_error(result):
+    """Position (m), velocity (m/s) and attitude (rad, the Euler angles'
+    differences, yaw wrapped) errors, true minus estimated, per row."""
+    def block(names, wrap=False):
+        d = np.column_stack([result[n] - result[f"estimate.{n}"] for n in names])
+        if wrap:
+            d = (d + np.pi) % (2 * np.pi) - np.pi
+        return np.linalg.norm(d, axis=1)
+    return block(["x", "y", "z"]), block(["vx", "vy", "vz"]), block(["roll", "pitch", "yaw"], wrap=True)
+
+
+def plot_estimate(result, path, title):
+    """The estimate against the truth: x, y, z and roll, pitch, yaw, with the
+    error norms below."""
+    import matplotlib.pyplot as plt
+    t = result["time"]
+    fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+    for n in ["x", "y", "z"]:
+        axes[0].plot(t, result[n], label=f"{n} true")
+        axes[0].plot(t, result[f"estimate.{n}"], "--", label=f"{n} estimated")
+    axes[0].set_ylabel("position (m)")
+    axes[0].legend(ncol=3, fontsize=8)
+    for n in ["roll", "pitch", "yaw"]:
+        axes[1].plot(t, np.degrees(result[n]), label=f"{n} true")
+        axes[1].plot(t, np.degrees(result[f"estimate.{n}"]), "--", label=f"{n} estimated")
+    axes[1].set_ylabel("attitude (deg)")
+    axes[1].legend(ncol=3, fontsize=8)
+    position, velocity, attitude = estimation_error(result)
+    axes[2].plot(t, position, label="position error (m)")
+    axes[2].plot(t, velocity, label="velocity error (m/s)")
+    axes[2].plot(t, np.degrees(attitude), label="attitude error (deg)")
+    axes[2].set_ylabel("estimation error")
+    axes[2].set_xlabel("time (s)")
+    axes[2].legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def main():
@@ -191,6 +262,11 @@ def main():
     d = np.sqrt((result["x"][i] - 10) ** 2 + (result["y"][i] - 5) ** 2 + (result["z"][i] - 5) ** 2)
     print(f"{args.ssp} through {args.master}: {result['time'][-1]:.3f} s simulated in {result['seconds']:.2f} s; "
           f"{d:.4f} m from the set point at 20 s; wrote {out}/")
+    if "estimate.x" in result:
+        late = result["time"] >= 5.0
+        rms = [np.sqrt(np.mean(e[late] ** 2)) for e in estimation_error(result)]
+        print(f"estimation error RMS from 5 s: position {rms[0]:.3f} m, velocity {rms[1]:.3f} m/s, "
+              f"attitude {np.degrees(rms[2]):.2f} deg")
 
 
 if __name__ == "__main__":

@@ -195,3 +195,35 @@ fn fmi3_do_step_does_not_allocate() {
         }
     }
 }
+
+/// The estimator's step, with every sensor sampled at every step (each
+/// sample fused), allocates nothing either: the filter's matrices live on
+/// the stack.
+#[test]
+fn the_estimator_step_does_not_allocate() {
+    use hexacopter::fmus::estimator::Estimator;
+    let mut e = Estimator::default();
+    e.initialize(0.0).unwrap();
+    e.inputs.accel = [0.0, 0.0, 9.81];
+    e.inputs.mag = [2e-5, 0.0, -4e-5];
+    let mut t = 0.0;
+    e.step(t, 4e-3).unwrap();
+    t += 4e-3;
+    assert!(e.started());
+    COUNTED.with(|c| c.set(true));
+    let before = allocations();
+    for k in 0..2000 {
+        let i = &mut e.inputs;
+        (i.gps_sample_time, i.baro_sample_time, i.mag_sample_time) = (t, t, t);
+        i.gps_position = [0.0, 0.0, 1e-3 * f64::from(k)];
+        e.step(t, 4e-3).unwrap();
+        t += 4e-3;
+    }
+    let allocations = allocations() - before;
+    COUNTED.with(|c| c.set(false));
+    assert!(e.estimate().position.iter().all(|x| x.is_finite()));
+    assert_eq!(
+        allocations, 0,
+        "{allocations} allocations in 2000 estimator steps"
+    );
+}

@@ -13,6 +13,9 @@
 //!   Euler angles, exact Jacobians); no controller, no FMI.
 //! - [`control`]: the cascaded PID controller of paper section 4 and the
 //!   inverse rotor allocation; sees the vehicle through `model`'s types only.
+//! - [`estimation`]: the error-state Kalman filter that fuses the sensors
+//!   into the estimate a flight controller flies on; sees the vehicle
+//!   through `model`'s types only.
 //! - [`simulator`]: what one hexacopter instance simulates, the plant plus the
 //!   optional controller and the IMU on their sample clocks, as a
 //!   Co-Simulation step, a Model Exchange right-hand side with events, and a
@@ -36,6 +39,7 @@
 #![deny(unsafe_code)]
 
 pub mod control;
+pub mod estimation;
 #[allow(unsafe_code)]
 pub mod fmi;
 #[allow(unsafe_code)]

@@ -1,6 +1,7 @@
-"""The documents say what the built FMUs declare: for each of the three FMUs
-(Hexacopter, HexacopterController, Wind), its documentation/index.html and its
-page of docs/ (interface.md, controller.md, wind.md) show every capability
+"""The documents say what the built FMUs declare: for each of the four FMUs
+(Hexacopter, HexacopterController, Wind, HexacopterEstimator), its
+documentation/index.html and its page of docs/ (interface.md, controller.md,
+wind.md, estimator.md) show every capability
 flag, every variable and every output dependency of the packaged
 modelDescription.xml with the same values; the hexacopter's describe Model
 Exchange; every link between the project's documents resolves; the README
@@ -25,6 +26,7 @@ FMUS = {
     "Hexacopter": (INTERFACE_MD, ["ModelExchange", "CoSimulation"]),
     "HexacopterController": (ROOT / "docs" / "controller.md", ["CoSimulation"]),
     "Wind": (ROOT / "docs" / "wind.md", ["CoSimulation"]),
+    "HexacopterEstimator": (ROOT / "docs" / "estimator.md", ["CoSimulation"]),
 }
 
 
@@ -227,7 +229,7 @@ def test_html_shows_the_output_dependencies(built, fmu):
     check_dependency_rows(rows, built[fmu][0], f"{fmu}.fmu documentation/index.html")
 
 
-@pytest.mark.parametrize("fmu", ["HexacopterController", "Wind"])
+@pytest.mark.parametrize("fmu", ["HexacopterController", "Wind", "HexacopterEstimator"])
 def test_shared_variables_have_the_hexacopters_value_references(built, fmu):
     """The page's table of variables shared with the hexacopter lists every
     variable of the same name in both FMUs, with both value references."""

@@ -30,7 +30,9 @@ sys.path.insert(0, str(ROOT / "scripts"))
 import closed_loop as cl  # noqa: E402
 
 SYSTEMS = ROOT / "systems"
-NAMES = ["Hexacopter", "HexacopterController", "Wind"]
+NAMES = ["Hexacopter", "HexacopterController", "Wind", "HexacopterEstimator"]
+# The FMUs of systems/closed_loop.ssp and its FMI 3.0 twin.
+SYSTEM_NAMES = ["Hexacopter", "HexacopterController", "Wind"]
 SCENARIOS = ["section_4_1", "section_4_2"]
 # FMI 3.0's value references are unique across types: Int32 and Boolean
 # variables get 1000 and 2000 above their FMI 2.0 number; Float64 keep theirs.
@@ -190,7 +192,7 @@ def test_the_fmi3_system_is_the_fmi2_system_with_the_fmi3_archives(fmi3_dir):
     """systems/closed_loop_fmi3.ssp: the calm closed loop, its resources the FMI 3.0 archives."""
     with zipfile.ZipFile(SYSTEMS / "closed_loop_fmi3.ssp") as new, zipfile.ZipFile(SYSTEMS / "closed_loop.ssp") as old:
         assert new.namelist() == old.namelist()
-        for name in NAMES:
+        for name in SYSTEM_NAMES:
             assert new.read(f"resources/{name}.fmu") == (fmi3_dir / f"{name}.fmu").read_bytes(), name
         ssd = lambda z: z.read("SystemStructure.ssd").decode().replace("closed_loop_fmi3", "closed_loop")
         assert ssd(new).replace(", as FMI 3.0 FMUs", "") == ssd(old)
@@ -211,7 +213,7 @@ def test_fmucontainer_builds_an_fmi3_container_of_the_fmi3_system(tmp_path):
     with zipfile.ZipFile(container) as z:
         assert ET.fromstring(z.read("modelDescription.xml")).get("fmiVersion") == "3.0"
         embedded = {n.split("/")[-1] for n in z.namelist() if "/binaries/x86_64-linux/" in n}
-    assert embedded == {f"{name}.so" for name in NAMES}
+    assert embedded == {f"{name}.so" for name in SYSTEM_NAMES}
 
 
 # ---------------------------------------------------------------- runs: need the library's fmi3 functions

@@ -22,9 +22,10 @@ import pytest
 
 from conftest import ROOT
 
-NAMES = ["Hexacopter", "HexacopterController", "Wind"]
+NAMES = ["Hexacopter", "HexacopterController", "Wind", "HexacopterEstimator"]
 # Each FMU's cargo package.
-PACKAGES = {"Hexacopter": "hexacopter", "HexacopterController": "hexacopter-controller-fmu", "Wind": "wind-fmu"}
+PACKAGES = {"Hexacopter": "hexacopter", "HexacopterController": "hexacopter-controller-fmu", "Wind": "wind-fmu",
+            "HexacopterEstimator": "hexacopter-estimator-fmu"}
 # The Rust target of each binaries folder, FMI 2.0's names and FMI 3.0's platform tuples.
 TRIPLES = {
     "linux64": "x86_64-unknown-linux-gnu", "x86_64-linux": "x86_64-unknown-linux-gnu",

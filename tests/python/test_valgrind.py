@@ -48,7 +48,8 @@ C_REFERENCES = {
 # The FMUs with Co-Simulation only, for both importers: a Real (Float64)
 # output it saves and restores, and a Real (Float64) input with the value it
 # sets, looked up by name in each version's model description.
-CS_ONLY = {"HexacopterController": ("motor_speed_cmd[1]", "z", -1.0), "Wind": ("wind_x", "z", 10.0)}
+CS_ONLY = {"HexacopterController": ("motor_speed_cmd[1]", "z", -1.0), "Wind": ("wind_x", "z", 10.0),
+           "HexacopterEstimator": ("x", "gps_x", 3.0)}
 
 # Each version's Linux binary folder in its archives.
 PLATFORMS = {"fmi2": "linux64", "fmi3": "x86_64-linux"}

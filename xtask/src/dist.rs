@@ -4,7 +4,8 @@
 //!
 //! ```text
 //! target/dist/
-//!   Hexacopter.fmu  HexacopterController.fmu  Wind.fmu     FMI 2.0
+//!   Hexacopter.fmu  HexacopterController.fmu  Wind.fmu
+//!   HexacopterEstimator.fmu                                FMI 2.0
 //!   fmi3/Hexacopter.fmu  ...                               FMI 3.0
 //!   systems/closed_loop.ssp  ...                           the systems, of these FMUs
 //!   README.md  docs/
@@ -19,7 +20,7 @@ use std::path::{Path, PathBuf};
 
 use sha2::{Digest, Sha256};
 
-use crate::platforms::{self, Linker, Platform, Route, PLATFORMS};
+use crate::platforms::{self, Linker, Platform, Route, HOST, PLATFORMS};
 use crate::{python, root, run, system};
 
 /// Set to a directory, the archives go there instead of `target/dist`.
@@ -52,10 +53,15 @@ pub fn dist() -> Result<PathBuf, String> {
         Some(dir) => root().join(dir),
         None => root().join("target/dist"),
     };
-    // The host's build first: it also writes the C headers and the docs' tables.
+    // The host's build first: it also writes the C headers and the docs'
+    // tables, and its libraries are the host's binaries of the archives.
     crate::fmu::build_all()?;
     let venv_bin = python::venv_bin()?;
-    let routes: Vec<(&Platform, Route)> = PLATFORMS.iter().map(|p| (p, platforms::route(p))).collect();
+    let routes: Vec<(&Platform, Route)> = PLATFORMS
+        .iter()
+        .filter(|p| p.triple != HOST.triple)
+        .map(|p| (p, platforms::route(p)))
+        .collect();
     ensure_tools(&routes)?;
     for (route, group) in platforms::groups(&routes) {
         for platform in &group {
@@ -84,6 +90,10 @@ pub fn dist() -> Result<PathBuf, String> {
     }
     let all: Vec<&Platform> = PLATFORMS.iter().collect();
     let library = |platform: &Platform, lib_name: &str| {
+        if platform.triple == HOST.triple {
+            let path = crate::fmu::release_dir().join(platform.library_file(lib_name));
+            return std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()));
+        }
         let route = routes
             .iter()
             .find(|(p, _)| p.triple == platform.triple)

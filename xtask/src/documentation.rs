@@ -6,6 +6,7 @@
 //! declare. The tests below fail when a page of `docs/` is behind the code.
 
 use hexacopter_core::fmus::controller::Controller;
+use hexacopter_core::fmus::estimator::Estimator;
 use hexacopter_core::fmus::wind::WindField;
 use hexacopter_core::simulator::Simulator;
 use hexacopter_core::variables::model_description;
@@ -479,7 +480,7 @@ pub struct Page {
 
 /// Every page of `docs/` with generated tables: one per FMU.
 #[cfg(test)]
-pub const PAGES: [Page; 3] = [
+pub const PAGES: [Page; 4] = [
     Page {
         path: "docs/interface.md",
         blocks: markdown_blocks::<Simulator>,
@@ -491,6 +492,10 @@ pub const PAGES: [Page; 3] = [
     Page {
         path: "docs/wind.md",
         blocks: markdown_blocks::<WindField>,
+    },
+    Page {
+        path: "docs/estimator.md",
+        blocks: markdown_blocks::<Estimator>,
     },
 ];
 
@@ -693,6 +698,21 @@ pub fn wind_html() -> String {
     )
 }
 
+/// The estimator FMU's page.
+pub fn estimator_html() -> String {
+    co_simulation_html::<Estimator>(
+        "<p>An error-state extended Kalman filter for the Hexacopter FMU, as a Co-Simulation FMU of its own: \
+         its inputs are the Hexacopter FMU's sensor outputs under their names (accel_x .. gyro_z, gps_x .. \
+         gps_vz, baro_altitude, mag_x .. mag_z, and each sensor's sample time), its outputs the estimated \
+         state under the names of the controller FMU's measured-state inputs (x, y, z, vx, vy, vz, q0 .. q3, \
+         roll, pitch, yaw, p, q, r), with the estimated IMU and barometer biases and the standard deviations \
+         of its errors. It predicts with the IMU every imu_period on its own clock, fuses each GPS, barometer \
+         and magnetometer sample once, and at each communication point outputs its estimate carried on to \
+         that time. Its noise model is a set of parameters; the project's systems match them to the plant's \
+         sensors. See the project's docs/estimator.md.</p>",
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -804,6 +824,7 @@ mod tests {
         page_lists_every_variable::<Simulator>(&PAGES[0]);
         page_lists_every_variable::<Controller>(&PAGES[1]);
         page_lists_every_variable::<WindField>(&PAGES[2]);
+        page_lists_every_variable::<Estimator>(&PAGES[3]);
     }
 
     /// What the pages say of the variables shared with the hexacopter: the
@@ -832,6 +853,9 @@ mod tests {
         // its outputs, inputs and seed.
         assert_eq!(check::<Controller>(&plant), Controller::variables().len());
         assert_eq!(check::<WindField>(&plant), 8);
+        // The estimator's: time, the state it estimates, the sensors it
+        // reads, and the IMU's, gravity's and the field's parameters.
+        assert_eq!(check::<Estimator>(&plant), 1 + 16 + 19 + 11);
     }
 
     /// The dependency table lists every output once.
@@ -860,6 +884,7 @@ mod tests {
             outputs::<Simulator>(),
             outputs::<Controller>(),
             outputs::<WindField>(),
+            outputs::<Estimator>(),
         ] {
             assert_eq!(listed, declared);
         }

@@ -9,6 +9,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use hexacopter_core::fmus::controller::Controller;
+use hexacopter_core::fmus::estimator::Estimator;
 use hexacopter_core::fmus::wind::WindField;
 use hexacopter_core::simulator::Simulator;
 use hexacopter_core::variables::{model_description_xml, model_description_xml_fmi3, FmuModel};
@@ -31,8 +32,9 @@ pub struct FmuCrate {
     pub lib_name: &'static str,
 }
 
-/// The FMU crates, built together: the hexacopter, the controller, the wind.
-pub const CRATES: [FmuCrate; 3] = [
+/// The FMU crates, built together: the hexacopter, the controller, the
+/// wind, the estimator.
+pub const CRATES: [FmuCrate; 4] = [
     FmuCrate {
         package: "hexacopter",
         lib_name: "hexacopter",
@@ -45,15 +47,19 @@ pub const CRATES: [FmuCrate; 3] = [
         package: "wind-fmu",
         lib_name: "Wind",
     },
+    FmuCrate {
+        package: "hexacopter-estimator-fmu",
+        lib_name: "HexacopterEstimator",
+    },
 ];
 
-/// Builds the three FMUs into `target/fmu/` and returns the hexacopter's path.
+/// Builds the four FMUs into `target/fmu/` and returns the hexacopter's path.
 pub fn build() -> Result<PathBuf, String> {
     build_all().map(|paths| paths[0].clone())
 }
 
 /// Builds every FMU of the workspace for this machine: `Hexacopter.fmu`,
-/// `HexacopterController.fmu`, `Wind.fmu` in that order, as FMI 2.0, then the
+/// `HexacopterController.fmu`, `Wind.fmu`, `HexacopterEstimator.fmu` in that order, as FMI 2.0, then the
 /// same as FMI 3.0.
 pub fn build_all() -> Result<Vec<PathBuf>, String> {
     let mut build = cargo();
@@ -61,17 +67,14 @@ pub fn build_all() -> Result<Vec<PathBuf>, String> {
     for fmu in &CRATES {
         build.args(["--package", fmu.package]);
     }
-    let target = match std::env::var_os(TARGET_DIR_VARIABLE) {
-        Some(dir) => {
-            build.arg("--target-dir").arg(root().join(&dir));
-            root().join(dir)
-        }
-        None => root().join("target"),
-    };
+    let target = target_dir();
+    if std::env::var_os(TARGET_DIR_VARIABLE).is_some() {
+        build.arg("--target-dir").arg(&target);
+    }
     run(&mut build)?;
     header::generate()?;
     let out_dir = target.join("fmu");
-    let release = target.join("release");
+    let release = release_dir();
     let paths = package_all(&out_dir, &[HOST], &|platform, lib_name| {
         let path = release.join(platform.library_file(lib_name));
         std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))
@@ -80,6 +83,21 @@ pub fn build_all() -> Result<Vec<PathBuf>, String> {
         println!("wrote {}", path.display());
     }
     Ok(paths)
+}
+
+/// The target directory of the host's build: `target/`, or
+/// `XTASK_FMU_TARGET_DIR`'s.
+fn target_dir() -> PathBuf {
+    match std::env::var_os(TARGET_DIR_VARIABLE) {
+        Some(dir) => root().join(dir),
+        None => root().join("target"),
+    }
+}
+
+/// Where the host's release libraries are, stripped (the release profile's
+/// `strip`), as `cargo xtask dist` ships them.
+pub fn release_dir() -> PathBuf {
+    target_dir().join("release")
 }
 
 /// The directory of the FMI 3.0 archives, inside the FMI 2.0 ones' `fmu_dir`.
@@ -91,7 +109,7 @@ pub fn fmi3_dir(fmu_dir: &Path) -> PathBuf {
 /// library's crate name.
 pub type Library<'a> = dyn Fn(&Platform, &str) -> Result<Vec<u8>, String> + 'a;
 
-/// Writes the three FMUs into `out_dir` (FMI 2.0) and its `fmi3/` (FMI 3.0),
+/// Writes the four FMUs into `out_dir` (FMI 2.0) and its `fmi3/` (FMI 3.0),
 /// each with a binary for every platform of `platforms`, and the hexacopter's
 /// model description beside them; returns the archives' paths, the FMI 2.0
 /// ones first, the hexacopter's first of each.
@@ -104,7 +122,9 @@ pub fn package_all(
     // The hexacopter's model description is also kept beside the archives,
     // for reading and for tests.
     let xml = model_description_xml::<Simulator>();
-    std::fs::write(out_dir.join("modelDescription.xml"), &xml).map_err(|e| e.to_string())?;
+    crate::replace_file(&out_dir.join("modelDescription.xml"), |mut f| {
+        f.write_all(xml.as_bytes()).map_err(|e| e.to_string())
+    })?;
     let fmus = [
         package::<Simulator>(
             out_dir,
@@ -124,6 +144,13 @@ pub fn package_all(
             out_dir,
             &CRATES[2],
             &documentation::wind_html(),
+            platforms,
+            library,
+        )?,
+        package::<Estimator>(
+            out_dir,
+            &CRATES[3],
+            &documentation::estimator_html(),
             platforms,
             library,
         )?,
@@ -200,17 +227,18 @@ fn write_archive(
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut zip = ZipWriter::new(file);
-    // A fixed timestamp and fixed permissions make the archive a function of its contents.
-    let options = SimpleFileOptions::default()
-        .compression_method(CompressionMethod::Deflated)
-        .last_modified_time(DateTime::default())
-        .unix_permissions(0o644);
-    for (name, bytes) in entries {
-        zip.start_file(name, options).map_err(|e| e.to_string())?;
-        zip.write_all(bytes).map_err(|e| e.to_string())?;
-    }
-    zip.finish().map_err(|e| e.to_string())?;
-    Ok(())
+    crate::replace_file(path, |file| {
+        let mut zip = ZipWriter::new(file);
+        // A fixed timestamp and fixed permissions make the archive a function of its contents.
+        let options = SimpleFileOptions::default()
+            .compression_method(CompressionMethod::Deflated)
+            .last_modified_time(DateTime::default())
+            .unix_permissions(0o644);
+        for (name, bytes) in entries {
+            zip.start_file(name, options).map_err(|e| e.to_string())?;
+            zip.write_all(bytes).map_err(|e| e.to_string())?;
+        }
+        zip.finish().map_err(|e| e.to_string())?;
+        Ok(())
+    })
 }

@@ -91,6 +91,9 @@ fn generate_version(version: &Version) -> Result<PathBuf, String> {
         .with_config(config)
         .generate()
         .map_err(|e| format!("cbindgen ({source}): {e}"))?;
-    bindings.write_to_file(&path);
+    crate::replace_file(&path, |file| {
+        bindings.write(file);
+        Ok(())
+    })?;
     Ok(path)
 }

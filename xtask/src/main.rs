@@ -1,5 +1,5 @@
 //! Project automation, run as `cargo xtask <command>`:
-//! - `fmu`: build and package the three FMUs into `target/fmu/` (FMI 2.0)
+//! - `fmu`: build and package the four FMUs into `target/fmu/` (FMI 2.0)
 //!   and `target/fmu/fmi3/` (FMI 3.0), and the coupled systems into `systems/`
 //! - `dist`: the same FMUs with binaries for every platform (linux64, win64,
 //!   aarch64 Linux, both macOS), the systems, the docs and SHA256SUMS in
@@ -93,6 +93,22 @@ pub fn run(command: &mut Command) -> Result<(), String> {
     } else {
         Err(format!("{command:?} failed ({status})"))
     }
+}
+
+/// Writes `path` through `write`, into a file beside it renamed into place
+/// at the end: a reader in another process (a test, while a test's `cargo
+/// xtask dist` packages the same archives again) sees the old file or the
+/// new one, never part of one.
+pub fn replace_file(
+    path: &Path,
+    write: impl FnOnce(std::fs::File) -> Result<(), String>,
+) -> Result<(), String> {
+    let mut partial = path.as_os_str().to_owned();
+    partial.push(".partial");
+    let partial = PathBuf::from(partial);
+    let file = std::fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
+    write(file)?;
+    std::fs::rename(&partial, path).map_err(|e| format!("{} -> {}: {e}", partial.display(), path.display()))
 }
 
 fn cargo() -> Command {

@@ -219,6 +219,7 @@ pub fn cargo_command(
         command.envs(envs).env("CARGO", cargo);
         let path = std::env::var_os("PATH").unwrap_or_default();
         let mut paths = vec![venv_bin.to_path_buf()];
+        paths.extend(objcopy_dir());
         paths.extend(std::env::split_paths(&path));
         command
             .env("PATH", std::env::join_paths(paths).expect("PATH entries"))
@@ -242,6 +243,22 @@ pub fn cargo_command(
         command.arg("-Zbuild-std=std,panic_unwind");
     }
     command
+}
+
+/// The folder of the machine toolchain's `rust-objcopy`, if it has one.
+/// rustc strips a Mach-O library with `rust-objcopy` (LLVM's objcopy, which
+/// also redoes the arm64 libraries' ad-hoc code signature), looked for in its
+/// own sysroot and then on PATH; Debian's rustc-web ships none, rustup's
+/// toolchain does.
+fn objcopy_dir() -> Option<PathBuf> {
+    let output = Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into()))
+        .args(["--print", "sysroot"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())?;
+    let sysroot = PathBuf::from(String::from_utf8_lossy(&output.stdout).trim());
+    let dir = sysroot.join("lib/rustlib").join(HOST.triple).join("bin");
+    dir.join("rust-objcopy").is_file().then_some(dir)
 }
 
 /// The platforms in groups that one cargo command builds together: the same

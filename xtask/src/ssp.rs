@@ -1,13 +1,17 @@
 //! The coupled systems as SSP 1.0 files (`SystemStructure.ssd` plus
-//! `resources/*.fmu`), generated from the three FMUs' variable tables, never
+//! `resources/*.fmu`), generated from the FMUs' variable tables, never
 //! written by hand: `systems/closed_loop.ssp` (the paper's section 4.2 task,
 //! no wind), `systems/closed_loop_windy.ssp` (the Typhoon-like preset in
 //! a 5 m/s wind with moderate turbulence), and `systems/closed_loop_fmi3.ssp`
 //! (the first with the FMI 3.0 archives: the same names, so the same file
-//! otherwise).
+//! otherwise), and `systems/closed_loop_sensors.ssp` (the Typhoon-like preset
+//! with every sensor on, the controller flying on the estimator's estimate).
 //!
 //! Each system holds the plant (the hexacopter in control mode 0), the
-//! controller and the wind field. The plant's state feeds the controller, the
+//! controller and the wind field, the sensor system the estimator too. The
+//! plant's state feeds the controller (in the sensor system: the plant's
+//! sensors feed the estimator, whose estimate feeds the controller; the
+//! estimator's noise model matched to the plant's sensors), the
 //! controller's rotor commands the plant, the wind the plant's wind inputs,
 //! and the plant's position the wind's. The file keeps to what fmpy,
 //! libcosim, ecos and fmu-manipulation-toolbox all read: one flat system,
@@ -22,6 +26,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use hexacopter_core::fmus::controller::Controller;
+use hexacopter_core::fmus::estimator::{Estimator, EstimatorParams, SENSOR_INPUTS as SENSORS};
 use hexacopter_core::fmus::hexacopter::ROTOR_COMMANDS;
 use hexacopter_core::fmus::wind::WindField;
 use hexacopter_core::simulator::Simulator;
@@ -90,8 +95,65 @@ fn airframe(name: &str) -> Result<Vec<(String, toml::Value)>, String> {
     Ok(parameters.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
 }
 
-/// The three components for an airframe preset and a wind.
-fn components(preset: &str, wind: &[(&str, toml::Value)]) -> Result<Vec<Component>, String> {
+/// How the controller knows the state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Feedback {
+    /// It reads the plant's true state.
+    TrueState,
+    /// It reads the estimator's, fused from the plant's sensors.
+    Estimate,
+}
+
+/// The plant's parameters with `values` bound by name, as its component's are.
+fn plant_parameters(
+    values: &[(&str, toml::Value)],
+) -> Result<hexacopter_core::simulator::Parameters, String> {
+    let mut plant = Simulator::default();
+    for variable in Simulator::variables() {
+        let Some((_, value)) = values.iter().find(|(n, _)| *n == variable.name) else {
+            continue;
+        };
+        let bad = || format!("{}: {value:?} is not of its type", variable.name);
+        match variable.access {
+            Access::Real { set: Some(set), .. } => set(
+                &mut plant,
+                value
+                    .as_float()
+                    .or(value.as_integer().map(|i| i as f64))
+                    .ok_or_else(bad)?,
+            ),
+            Access::Integer { set: Some(set), .. } => {
+                set(&mut plant, value.as_integer().ok_or_else(bad)? as i32)
+            }
+            Access::Boolean { set: Some(set), .. } => set(&mut plant, value.as_bool().ok_or_else(bad)?),
+            _ => {}
+        }
+    }
+    Ok(plant.params)
+}
+
+/// The estimator's parameter values for a plant's: [`EstimatorParams::matched`].
+fn estimator_parameters(plant: &hexacopter_core::simulator::Parameters) -> Vec<(String, Value)> {
+    let mut estimator = Estimator::default();
+    estimator.params = EstimatorParams::matched(plant, STEP);
+    Estimator::variables()
+        .into_iter()
+        .filter(|v| v.causality == hexacopter_core::variables::Causality::Parameter)
+        .filter_map(|v| match v.access {
+            Access::Real { get, .. } => Some((v.name.to_string(), Value::Real(get(&estimator)))),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The components for an airframe preset and a wind: the plant, the
+/// controller and the wind field, and with [`Feedback::Estimate`] the
+/// estimator.
+fn components(
+    preset: &str,
+    wind: &[(&str, toml::Value)],
+    feedback: Feedback,
+) -> Result<Vec<Component>, String> {
     let preset = airframe(preset)?;
     let preset: Vec<(&str, toml::Value)> = preset.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
     let plant_values: Vec<(&str, toml::Value)> = [("control_mode", toml::Value::Integer(0))]
@@ -109,13 +171,19 @@ fn components(preset: &str, wind: &[(&str, toml::Value)]) -> Result<Vec<Componen
     .into_iter()
     .chain(preset.iter().cloned())
     .collect();
-    Ok(vec![
+    let plant_outputs: Vec<&str> = match feedback {
+        Feedback::TrueState => STATE.to_vec(),
+        // The true state stays a connector (unconnected but the wind's
+        // position), so that every master records it beside the estimate.
+        Feedback::Estimate => SENSORS.iter().chain(&STATE).copied().collect(),
+    };
+    let mut components = vec![
         Component {
             name: "plant",
             identifier: Simulator::INFO.model_identifier,
             parameters: parameters_of::<Simulator>(&plant_values),
             inputs: ROTOR_COMMANDS.iter().chain(&WIND).copied().collect(),
-            outputs: STATE.to_vec(),
+            outputs: plant_outputs,
         },
         Component {
             name: "controller",
@@ -131,12 +199,29 @@ fn components(preset: &str, wind: &[(&str, toml::Value)]) -> Result<Vec<Componen
             inputs: POSITION.to_vec(),
             outputs: WIND.to_vec(),
         },
-    ])
+    ];
+    if feedback == Feedback::Estimate {
+        components.push(Component {
+            name: "estimator",
+            identifier: Estimator::INFO.model_identifier,
+            parameters: estimator_parameters(&plant_parameters(&plant_values)?),
+            inputs: SENSORS.to_vec(),
+            outputs: STATE.to_vec(),
+        });
+    }
+    Ok(components)
 }
 
 /// (start element, start connector, end element, end connector).
-fn connections() -> Vec<(&'static str, &'static str, &'static str, &'static str)> {
-    let mut c: Vec<_> = STATE.iter().map(|&s| ("plant", s, "controller", s)).collect();
+fn connections(feedback: Feedback) -> Vec<(&'static str, &'static str, &'static str, &'static str)> {
+    let mut c: Vec<_> = match feedback {
+        Feedback::TrueState => STATE.iter().map(|&s| ("plant", s, "controller", s)).collect(),
+        Feedback::Estimate => {
+            let mut c: Vec<_> = SENSORS.iter().map(|&s| ("plant", s, "estimator", s)).collect();
+            c.extend(STATE.iter().map(|&s| ("estimator", s, "controller", s)));
+            c
+        }
+    };
     c.extend(ROTOR_COMMANDS.iter().map(|&m| ("controller", m, "plant", m)));
     c.extend(WIND.iter().map(|&w| ("wind", w, "plant", w)));
     c.extend(POSITION.iter().map(|&p| ("plant", p, "wind", p)));
@@ -152,6 +237,14 @@ fn escape(text: &str) -> String {
 
 /// `SystemStructure.ssd` of the system `name` with `components`.
 fn ssd(name: &str, description: &str, parameter_set: &str, components: &[Component]) -> String {
+    let feedback = if components
+        .iter()
+        .any(|c| c.identifier == Estimator::INFO.model_identifier)
+    {
+        Feedback::Estimate
+    } else {
+        Feedback::TrueState
+    };
     let mut x = String::new();
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     x.push_str(&format!(
@@ -198,7 +291,7 @@ fn ssd(name: &str, description: &str, parameter_set: &str, components: &[Compone
         x.push_str("                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n      </ssd:Component>\n");
     }
     x.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
-    for (se, sc, ee, ec) in connections() {
+    for (se, sc, ee, ec) in connections(feedback) {
         x.push_str(&format!(
             "      <ssd:Connection startElement=\"{se}\" startConnector=\"{}\" endElement=\"{ee}\" endConnector=\"{}\"/>\n",
             escape(sc),
@@ -226,24 +319,26 @@ fn write_ssp(
 ) -> Result<PathBuf, String> {
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     let path = dir.join(format!("{name}.ssp"));
-    let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut zip = ZipWriter::new(file);
-    let options = SimpleFileOptions::default()
-        .compression_method(CompressionMethod::Deflated)
-        .last_modified_time(DateTime::default())
-        .unix_permissions(0o644);
-    zip.start_file("SystemStructure.ssd", options)
-        .map_err(|e| e.to_string())?;
-    zip.write_all(ssd_text.as_bytes()).map_err(|e| e.to_string())?;
-    // One resource per FMU (each appears once in these systems).
-    for c in components {
-        let fmu = fmu_dir.join(format!("{}.fmu", c.identifier));
-        let bytes = std::fs::read(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
-        zip.start_file(format!("resources/{}.fmu", c.identifier), options)
+    crate::replace_file(&path, |file| {
+        let mut zip = ZipWriter::new(file);
+        let options = SimpleFileOptions::default()
+            .compression_method(CompressionMethod::Deflated)
+            .last_modified_time(DateTime::default())
+            .unix_permissions(0o644);
+        zip.start_file("SystemStructure.ssd", options)
             .map_err(|e| e.to_string())?;
-        zip.write_all(&bytes).map_err(|e| e.to_string())?;
-    }
-    zip.finish().map_err(|e| e.to_string())?;
+        zip.write_all(ssd_text.as_bytes()).map_err(|e| e.to_string())?;
+        // One resource per FMU (each appears once in these systems).
+        for c in components {
+            let fmu = fmu_dir.join(format!("{}.fmu", c.identifier));
+            let bytes = std::fs::read(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+            zip.start_file(format!("resources/{}.fmu", c.identifier), options)
+                .map_err(|e| e.to_string())?;
+            zip.write_all(&bytes).map_err(|e| e.to_string())?;
+        }
+        zip.finish().map_err(|e| e.to_string())?;
+        Ok(())
+    })?;
     Ok(path)
 }
 
@@ -254,7 +349,16 @@ const CALM: &str =
 /// Generates the systems into `dir` from the FMI 2.0 FMUs in `fmu_dir` and
 /// the FMI 3.0 ones in `fmi3_dir`; returns their paths.
 pub fn generate(fmu_dir: &Path, fmi3_dir: &Path, dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let calm = components("paper", &[("mean_wind_speed", toml::Value::Float(0.0))])?;
+    let calm = components(
+        "paper",
+        &[("mean_wind_speed", toml::Value::Float(0.0))],
+        Feedback::TrueState,
+    )?;
+    let sensors = components(
+        "typhoon_h480",
+        &[("mean_wind_speed", toml::Value::Float(0.0))],
+        Feedback::Estimate,
+    )?;
     let windy = components(
         "typhoon_h480",
         &[
@@ -264,6 +368,7 @@ pub fn generate(fmu_dir: &Path, fmi3_dir: &Path, dir: &Path) -> Result<Vec<PathB
             ("turbulence_w20", toml::Value::Float(15.4)),
             ("seed", toml::Value::Integer(7)),
         ],
+        Feedback::TrueState,
     )?;
     Ok(vec![
         write_ssp(
@@ -285,6 +390,19 @@ pub fn generate(fmu_dir: &Path, fmi3_dir: &Path, dir: &Path) -> Result<Vec<PathB
             fmu_dir,
             dir,
             &windy,
+        )?,
+        write_ssp(
+            "closed_loop_sensors",
+            &ssd(
+                "closed_loop_sensors",
+                "The Typhoon-like hexacopter with every sensor on, the estimator fusing them, its controller FMU \
+                 flying on the estimate, and a calm wind: the section 4.2 task",
+                "section_4_2_sensors",
+                &sensors,
+            ),
+            fmu_dir,
+            dir,
+            &sensors,
         )?,
         write_ssp(
             "closed_loop_fmi3",

@@ -162,6 +162,11 @@ pub const UNITS: &[UnitDef] = &[
         display: &[],
     },
     UnitDef {
+        name: "m/(s.Hz0.5)",
+        base: None,
+        display: &[],
+    },
+    UnitDef {
         name: "Pa",
         base: Some([1, -1, -2, 0, 0, 0, 0, 0]),
         display: &[],
