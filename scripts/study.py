@@ -83,7 +83,8 @@ class Study:
     error_from: str | float | None = None
 
 
-KINDS = {"scale", "parameter", "wind_speed", "wind_direction", "lost_rotor", "loss_time"}
+KINDS = {"scale", "parameter", "wind_speed", "wind_direction", "lost_rotor", "loss_time", "outage_time",
+         "outage_duration"}
 DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"), "choice": ("values",),
                  "integer": ("low", "high")}
 
@@ -188,6 +189,9 @@ def flight_plan(study, values, nominal):
     scenario = load(study.scenario, airframe=study.airframe)
     parameters = dict(scenario.parameters)
     kinds = {study.samples[n]["kind"]: n for n in study.samples}
+    if "outage_time" in kinds or "outage_duration" in kinds:
+        # The plant's own controller flies on the true state: an outage would change nothing.
+        raise ValueError("a GPS outage needs a system study with the estimator (closed_loop_sensors)")
     for name, s in study.samples.items():
         if s["kind"] == "scale":
             for p in s["parameters"]:
@@ -468,8 +472,9 @@ def _having(system, variable):
 def system_plan(study, values, system):
     """Start values of each component (the SSD's bindings, then the drawn
     values), time-stamped input changes as (time, component, variable,
-    value), the event time (None without a loss) and the position set point
-    of the controller."""
+    value), the event time (a rotor loss's or a GPS outage's start, the
+    earlier; None without either) and the position set point of the
+    controller."""
     parameters = {c: dict(u.bindings) for c, u in system.components.items()}
     kinds = {study.samples[n]["kind"]: n for n in study.samples}
     for name, s in study.samples.items():
@@ -492,6 +497,14 @@ def system_plan(study, values, system):
         event_time = float(values[kinds["loss_time"]]) if "loss_time" in kinds else 15.0
         health = f"rotor_health[{rotor}]"
         events = [(event_time, c, health, 0.0) for c in _having(system, health)]
+    if "outage_time" in kinds or "outage_duration" in kinds:
+        # The plant's GPS loses its fix for a while (its outputs hold); the event is the loss.
+        start = float(values[kinds["outage_time"]]) if "outage_time" in kinds else 15.0
+        duration = float(values[kinds["outage_duration"]]) if "outage_duration" in kinds else 10.0
+        if "gps_available" not in system.components["plant"].variables:
+            raise ValueError("an outage sample: the system's plant has no gps_available")
+        events += [(start, "plant", "gps_available", 0.0), (start + duration, "plant", "gps_available", 1.0)]
+        event_time = start if event_time is None else min(event_time, start)
     # The set point the controller holds: that of the one component besides the plant with position set points.
     controller = next((c for c in _having(system, "x_ref") if c != "plant"), "plant")
     u = system.components[controller]

@@ -203,6 +203,35 @@ def test_the_shipped_system_study_draws_what_it_says(tmp_path):
         assert event_time == values["loss_time"] and target == (10.0, 5.0, 5.0)
 
 
+def test_the_sensor_study_drops_the_gps_for_its_duration():
+    """studies/sensors_outage.toml: the plant's gps_available drops to 0 at
+    the drawn time and returns to 1 ten seconds later; the metrics count
+    from the drop; the sensor seed and the wind are the drawn ones."""
+    study = st.load_study(ROOT / "studies" / "sensors_outage.toml")
+    system = st._system(study.system)
+    assert set(system.components) == {"plant", "estimator", "controller", "wind"}
+    for i in range(20):
+        values = st.draw(study, i)
+        parameters, events, event_time, target = st.system_plan(study, values, system)
+        start = values["outage_time"]
+        assert 10.0 <= start <= 18.0
+        assert sorted(events) == [(start, "plant", "gps_available", 0.0),
+                                  (start + 10.0, "plant", "gps_available", 1.0)]
+        assert event_time == start and target == (10.0, 5.0, 5.0)
+        assert parameters["plant"]["seed"] == values["sensor_seed"]
+        assert parameters["wind"]["mean_wind_speed"] == values["wind_speed"]
+
+
+def test_an_outage_in_a_scenario_study_is_refused(tmp_path):
+    path = tmp_path / "outage.toml"
+    path.write_text('name = "outage"\ntitle = "An outage"\nscenario = "section_4_2"\nruns = 1\nseed = 0\n'
+                    'stop_time = 30.0\ncommunication_step = 0.01\n'
+                    '[samples.outage_time]\nkind = "outage_time"\ndistribution = "uniform"\nlow = 10.0\nhigh = 11.0\n')
+    study = st.load_study(path)
+    with pytest.raises(ValueError, match="GPS outage needs a system study"):
+        st.flight_plan(study, st.draw(study, 0), {})
+
+
 @pytest.mark.parametrize("master", ["fmpy", "libcosim"])
 def test_a_system_flight_with_nothing_drawn_is_the_masters_run(tmp_path, master):
     """closed_loop_windy.ssp (drag, a mean wind, turbulence), nothing drawn:
