@@ -230,6 +230,31 @@ impl ErrorStateFilter {
             .map(|block| [0, 1, 2].map(|k| self.covariance[(block + k, block + k)].sqrt()))
     }
 
+    /// The standard deviations of the roll, pitch and yaw errors (rad): the
+    /// attitude error's covariance about the body axes turned into the
+    /// Euler angles' by `W`, the map from body rates to ZYX angle rates at
+    /// the estimated attitude (singular at pitch +-90 deg, as the angles are).
+    pub fn euler_standard_deviations(&self) -> [f64; 3] {
+        let euler = crate::model::EulerAngles::from_quaternion(&self.state.attitude);
+        let (sin_roll, cos_roll) = math::sin_cos(euler.roll);
+        let (sin_pitch, cos_pitch) = math::sin_cos(euler.pitch);
+        let tan_pitch = sin_pitch / cos_pitch;
+        let w = Matrix3::new(
+            1.0,
+            sin_roll * tan_pitch,
+            cos_roll * tan_pitch,
+            0.0,
+            cos_roll,
+            -sin_roll,
+            0.0,
+            sin_roll / cos_pitch,
+            cos_roll / cos_pitch,
+        );
+        let attitude = self.covariance.fixed_view::<3, 3>(at::ATTITUDE, at::ATTITUDE);
+        let euler_covariance = w * attitude * w.transpose();
+        [0, 1, 2].map(|k| euler_covariance[(k, k)].sqrt())
+    }
+
     /// Integrates the IMU from one sample to the next, `dt` (s) later: the
     /// specific force and rate taken as linear between the two (their
     /// means), the force turned into the earth frame at the interval's

@@ -309,27 +309,47 @@ fn outputs() -> Vec<V> {
         "Estimated barometer bias: what it reads above the true altitude",
         |e| e.estimate().baro_bias
     ));
-    v.extend(per_axis!(
-        "position_std_",
-        607,
-        "m",
-        "Standard deviation of the position error, earth axis",
-        |e, k| e.filter().standard_deviations()[0][k]
-    ));
-    v.extend(per_axis!(
-        "velocity_std_",
-        610,
-        "m/s",
-        "Standard deviation of the velocity error, earth axis",
-        |e, k| e.filter().standard_deviations()[1][k]
-    ));
-    v.extend(per_axis!(
-        "attitude_std_",
-        613,
-        "rad",
-        "Standard deviation of the attitude error about the body axis",
-        |e, k| e.filter().standard_deviations()[2][k]
-    ));
+    // The filter's standard deviation of each estimated state output:
+    // (output, unit, what, the deviation).
+    type Deviation = (&'static str, &'static str, &'static str, fn(&E) -> f64);
+    let deviations: [Deviation; 9] = [
+        ("x", "m", "position x", |e| e.filter().standard_deviations()[0][0]),
+        ("y", "m", "position y", |e| e.filter().standard_deviations()[0][1]),
+        ("z", "m", "altitude z", |e| e.filter().standard_deviations()[0][2]),
+        ("vx", "m/s", "velocity x", |e| {
+            e.filter().standard_deviations()[1][0]
+        }),
+        ("vy", "m/s", "velocity y", |e| {
+            e.filter().standard_deviations()[1][1]
+        }),
+        ("vz", "m/s", "velocity z", |e| {
+            e.filter().standard_deviations()[1][2]
+        }),
+        ("roll", "rad", "roll angle", |e| {
+            e.filter().euler_standard_deviations()[0]
+        }),
+        ("pitch", "rad", "pitch angle", |e| {
+            e.filter().euler_standard_deviations()[1]
+        }),
+        ("yaw", "rad", "yaw angle", |e| {
+            e.filter().euler_standard_deviations()[2]
+        }),
+    ];
+    for (k, (name, unit, what, get)) in deviations.into_iter().enumerate() {
+        let output = V::output(
+            format!("{name}_std"),
+            607 + k as u32,
+            unit,
+            format!("Standard deviation of the estimate's {what} error (the filter's covariance)"),
+            get,
+        )
+        .discrete();
+        v.push(if unit == "rad" {
+            output.display("deg")
+        } else {
+            output
+        });
+    }
     v.push(
         V::output(
             "estimator_started",
