@@ -119,6 +119,17 @@ pub struct ErrorStateFilter {
     covariance: Covariance,
 }
 
+/// What one prediction step's covariance propagation takes from its nominal
+/// integration.
+struct Step {
+    /// The bias-corrected specific force, body frame (m/s^2).
+    force: Vector3<f64>,
+    /// The body-to-earth rotation at the step's midpoint.
+    midpoint: Matrix3<f64>,
+    /// The step's rotation, `exp(w dt)`.
+    turn: Quaternion<f64>,
+}
+
 /// `[v]x`, the matrix of `v x`.
 fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
@@ -267,10 +278,14 @@ impl ErrorStateFilter {
             specific_force: (from.specific_force + to.specific_force) * 0.5,
             rate: (from.rate + to.rate) * 0.5,
         };
-        let (next, rotation) = self.integrated(&mean, dt);
-        let force = mean.specific_force - self.state.accel_bias;
-        let rate = mean.rate - self.state.gyro_bias;
-        let turn = rotation_vector(&(rate * dt));
+        let (
+            next,
+            Step {
+                force,
+                midpoint: rotation,
+                turn,
+            },
+        ) = self.integrated(&mean, dt);
         self.state = next;
 
         let mut f = Covariance::identity();
@@ -307,9 +322,11 @@ impl ErrorStateFilter {
         self.integrated(sample, dt).0
     }
 
-    /// The nominal state `dt` (s) on with the IMU's mean `sample` over it, and
-    /// the body-to-earth rotation at the midpoint.
-    fn integrated(&self, sample: &ImuSample, dt: f64) -> (NominalState, Matrix3<f64>) {
+    /// The nominal state `dt` (s) on with the IMU's mean `sample` over it,
+    /// and what the covariance's propagation needs of the step: the
+    /// bias-corrected specific force and rate, the body-to-earth rotation at
+    /// the midpoint and the step's turn.
+    fn integrated(&self, sample: &ImuSample, dt: f64) -> (NominalState, Step) {
         let mut s = self.state;
         let force = sample.specific_force - s.accel_bias;
         let rate = sample.rate - s.gyro_bias;
@@ -317,8 +334,14 @@ impl ErrorStateFilter {
         let acceleration = midpoint * force - Vector3::new(0.0, 0.0, self.gravity);
         s.position += s.velocity * dt + acceleration * (0.5 * dt * dt);
         s.velocity += acceleration * dt;
-        s.attitude = (s.attitude * rotation_vector(&(rate * dt))).normalize();
-        (s, midpoint)
+        let turn = rotation_vector(&(rate * dt));
+        s.attitude = (s.attitude * turn).normalize();
+        let step = Step {
+            force,
+            midpoint,
+            turn,
+        };
+        (s, step)
     }
 
     /// Fuses a GPS sample: position (m) and velocity (m/s), earth frame.

@@ -39,8 +39,6 @@ pub const SENSOR_INPUTS: [&str; 19] = [
     "mag_sample_time",
 ];
 
-const AXES: [&str; 3] = ["x", "y", "z"];
-
 /// A sensor input at `inputs.$field[$k]` (or `inputs.$field`).
 macro_rules! sensor {
     ($name:literal, $vr:expr, $unit:literal, $desc:literal, $field:ident[$k:literal]) => {
@@ -260,48 +258,64 @@ fn outputs() -> Vec<V> {
         )
         .display("deg/s"),
     ];
-    macro_rules! per_axis {
-        ($prefix:literal, $vr:expr, $unit:literal, $what:literal, |$e:ident, $k:ident| $get:expr) => {{
-            let getters: [fn(&E) -> f64; 3] = [
-                |$e| {
-                    let $k = 0;
-                    $get
-                },
-                |$e| {
-                    let $k = 1;
-                    $get
-                },
-                |$e| {
-                    let $k = 2;
-                    $get
-                },
-            ];
-            (0..3).map(move |k| {
-                V::output(
-                    format!("{}{}", $prefix, AXES[k]),
-                    $vr + k as u32,
-                    $unit,
-                    format!("{}, {}", $what, AXES[k]),
-                    getters[k],
-                )
-                .discrete()
-            })
-        }};
+    // The estimated biases and the filter's standard deviation of each
+    // estimated state output, each held from the last sample:
+    // (name, value reference, unit, description, value).
+    type Diagnostic = (&'static str, u32, &'static str, &'static str, fn(&E) -> f64);
+    const GYRO_BIAS: &str = "Estimated gyroscope bias, body axis";
+    const ACCEL_BIAS: &str = "Estimated accelerometer bias, body axis";
+    let biases: [Diagnostic; 6] = [
+        ("gyro_bias_x", 600, "rad/s", GYRO_BIAS, |e| {
+            e.estimate().gyro_bias[0]
+        }),
+        ("gyro_bias_y", 601, "rad/s", GYRO_BIAS, |e| {
+            e.estimate().gyro_bias[1]
+        }),
+        ("gyro_bias_z", 602, "rad/s", GYRO_BIAS, |e| {
+            e.estimate().gyro_bias[2]
+        }),
+        ("accel_bias_x", 603, "m/s2", ACCEL_BIAS, |e| {
+            e.estimate().accel_bias[0]
+        }),
+        ("accel_bias_y", 604, "m/s2", ACCEL_BIAS, |e| {
+            e.estimate().accel_bias[1]
+        }),
+        ("accel_bias_z", 605, "m/s2", ACCEL_BIAS, |e| {
+            e.estimate().accel_bias[2]
+        }),
+    ];
+    fn deviation(e: &E, block: usize, k: usize) -> f64 {
+        e.filter().standard_deviations()[block][k]
     }
-    v.extend(per_axis!(
-        "gyro_bias_",
-        600,
-        "rad/s",
-        "Estimated gyroscope bias, body axis",
-        |e, k| e.estimate().gyro_bias[k]
-    ));
-    v.extend(per_axis!(
-        "accel_bias_",
-        603,
-        "m/s2",
-        "Estimated accelerometer bias, body axis",
-        |e, k| e.estimate().accel_bias[k]
-    ));
+    const STD: &str = "Standard deviation of the estimate's";
+    let deviations: [Diagnostic; 9] = [
+        ("x_std", 607, "m", "position x", |e| deviation(e, 0, 0)),
+        ("y_std", 608, "m", "position y", |e| deviation(e, 0, 1)),
+        ("z_std", 609, "m", "altitude z", |e| deviation(e, 0, 2)),
+        ("vx_std", 610, "m/s", "velocity x", |e| deviation(e, 1, 0)),
+        ("vy_std", 611, "m/s", "velocity y", |e| deviation(e, 1, 1)),
+        ("vz_std", 612, "m/s", "velocity z", |e| deviation(e, 1, 2)),
+        ("roll_std", 613, "rad", "roll angle", |e| {
+            e.filter().euler_standard_deviations()[0]
+        }),
+        ("pitch_std", 614, "rad", "pitch angle", |e| {
+            e.filter().euler_standard_deviations()[1]
+        }),
+        ("yaw_std", 615, "rad", "yaw angle", |e| {
+            e.filter().euler_standard_deviations()[2]
+        }),
+    ];
+    // `text` is the whole description, composed from the row's.
+    let diagnostic = |(name, vr, unit, _, get): Diagnostic, text: String| {
+        let output = V::output(name, vr, unit, text, get).discrete();
+        if unit == "rad" {
+            output.display("deg")
+        } else {
+            output
+        }
+    };
+    // The axis is the name's last letter.
+    v.extend(biases.map(|row| diagnostic(row, format!("{}, {}", row.3, &row.0[row.0.len() - 1..]))));
     v.push(estimate!(
         "baro_bias",
         606,
@@ -309,47 +323,9 @@ fn outputs() -> Vec<V> {
         "Estimated barometer bias: what it reads above the true altitude",
         |e| e.estimate().baro_bias
     ));
-    // The filter's standard deviation of each estimated state output:
-    // (output, unit, what, the deviation).
-    type Deviation = (&'static str, &'static str, &'static str, fn(&E) -> f64);
-    let deviations: [Deviation; 9] = [
-        ("x", "m", "position x", |e| e.filter().standard_deviations()[0][0]),
-        ("y", "m", "position y", |e| e.filter().standard_deviations()[0][1]),
-        ("z", "m", "altitude z", |e| e.filter().standard_deviations()[0][2]),
-        ("vx", "m/s", "velocity x", |e| {
-            e.filter().standard_deviations()[1][0]
-        }),
-        ("vy", "m/s", "velocity y", |e| {
-            e.filter().standard_deviations()[1][1]
-        }),
-        ("vz", "m/s", "velocity z", |e| {
-            e.filter().standard_deviations()[1][2]
-        }),
-        ("roll", "rad", "roll angle", |e| {
-            e.filter().euler_standard_deviations()[0]
-        }),
-        ("pitch", "rad", "pitch angle", |e| {
-            e.filter().euler_standard_deviations()[1]
-        }),
-        ("yaw", "rad", "yaw angle", |e| {
-            e.filter().euler_standard_deviations()[2]
-        }),
-    ];
-    for (k, (name, unit, what, get)) in deviations.into_iter().enumerate() {
-        let output = V::output(
-            format!("{name}_std"),
-            607 + k as u32,
-            unit,
-            format!("Standard deviation of the estimate's {what} error (the filter's covariance)"),
-            get,
-        )
-        .discrete();
-        v.push(if unit == "rad" {
-            output.display("deg")
-        } else {
-            output
-        });
-    }
+    v.extend(
+        deviations.map(|row| diagnostic(row, format!("{STD} {} error (the filter's covariance)", row.3))),
+    );
     v.push(
         V::output(
             "estimator_started",
