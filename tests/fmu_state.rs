@@ -447,6 +447,39 @@ fn a_crafted_state_with_a_broken_clock_is_refused() {
     }
 }
 
+/// A state whose controller's tilt-compensation floor (derived from its
+/// limits, kept so that no sample takes a cosine) is not the cosine of its
+/// limit is refused when it is read.
+#[test]
+fn a_crafted_state_with_a_tilt_floor_not_its_limits_is_refused() {
+    let mut inst = Flight::Position.start();
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.exit_initialization_mode().unwrap();
+    let blob = serialize(&inst);
+    // cos(60 deg) = 0.5 up to the last bits of whichever cosine took it.
+    let at = HEADER_LEN + guid::<Simulator>().len();
+    let near_half: Vec<usize> = (at..blob.len() - 16)
+        .filter(|&i| {
+            let v = f64::from_le_bytes(blob[i..i + 8].try_into().unwrap());
+            v != 0.5 && (v - 0.5).abs() < 1e-15
+        })
+        .collect();
+    // Other values of the payload are as near 0.5: exactly one of them is the floor.
+    let why = "the controller's tilt-compensation floor 0.25 is not cos(tilt_compensation_max)";
+    let refused = near_half
+        .iter()
+        .filter(|&&i| {
+            let mut bytes = blob.clone();
+            bytes[i..i + 8].copy_from_slice(&0.25f64.to_le_bytes());
+            reseal(&mut bytes);
+            let inst = instance(Interface::CoSimulation);
+            matches!(inst.deserialize_fmu_state(&bytes), Err(e) if e.message.contains(why))
+        })
+        .count();
+    assert_eq!(refused, 1, "candidates {near_half:?}");
+}
+
 fn deserialize_error(bytes: &[u8]) -> String {
     let inst = instance(Interface::CoSimulation);
     match inst.deserialize_fmu_state(bytes) {
@@ -469,10 +502,11 @@ fn every_defect_is_named() {
     assert!(deserialize_error(&blob[..10]).contains("truncated"));
     assert!(deserialize_error(&blob[..blob.len() - 1]).contains("truncated"));
 
-    // Versions 1 (before the vehicle's rotor states, surroundings and IMU)
-    // and 2 (before FMI 3.0's record of earlier calls) and a version from the
-    // future are all refused by number.
-    for other in [1u32, 2, 4] {
+    // Versions 1 (before the vehicle's rotor states, surroundings and IMU),
+    // 2 (before FMI 3.0's record of earlier calls), 3 (before the
+    // controller's tilt-compensation floor) and a version from the future
+    // are all refused by number.
+    for other in [1u32, 2, 3, 5] {
         let mut version = blob.clone();
         version[8..12].copy_from_slice(&other.to_le_bytes());
         reseal(&mut version);

@@ -29,9 +29,21 @@ pub fn cos(x: f64) -> f64 {
 }
 
 /// The angle of (x, y) in (-pi, pi] (rad).
+///
+/// For x > 0 and |y / x| < 2^60, libm's `atan2` is `atan(y / x)` (its
+/// `atan(|y / x|)` with the sign of y, and `atan` is odd bit for bit), after
+/// some 80 instructions of tests for the special cases; that case, the
+/// Euler angles' of every attitude within 90 deg of level, goes straight to
+/// `atan`, the same bits. Every other argument takes libm's `atan2`.
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    libm::atan2(y, x)
+    const RATIO_MAX: f64 = 1152921504606846976.0; // 2^60
+    let ratio = y / x;
+    if x > 0.0 && ratio.abs() < RATIO_MAX {
+        libm::atan(ratio)
+    } else {
+        libm::atan2(y, x)
+    }
 }
 
 /// arcsin x (rad).
@@ -152,6 +164,50 @@ mod tests {
             if x > 0.0 {
                 assert!(ulps(ln(x), x.ln()) <= 2.0);
             }
+        }
+    }
+
+    #[test]
+    fn atan2_is_libms_bit_for_bit() {
+        let values = [
+            0.0,
+            -0.0,
+            1e-300,
+            -1e-300,
+            1e-20,
+            0.3,
+            -0.7,
+            1.0,
+            -1.0,
+            2.5,
+            1e18,
+            1e20,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MIN_POSITIVE,
+            5e-324,
+        ];
+        for &y in &values {
+            for &x in &values {
+                let (ours, libm) = (atan2(y, x), libm::atan2(y, x));
+                assert!(
+                    ours.to_bits() == libm.to_bits() || (ours.is_nan() && libm.is_nan()),
+                    "atan2({y}, {x})"
+                );
+            }
+        }
+        for k in 0..20_000 {
+            let (y, x) = (
+                (k as f64 * 0.618_034).sin() * 3.0,
+                (k as f64 * 0.414_214).cos() * 2.0,
+            );
+            assert_eq!(
+                atan2(y, x).to_bits(),
+                libm::atan2(y, x).to_bits(),
+                "atan2({y}, {x})"
+            );
         }
     }
 

@@ -7,6 +7,7 @@ use std::fmt;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::control::attitude::Tilt;
 use crate::control::DEFAULT_SAMPLE_PERIOD;
 use crate::control::{CascadedPid, ControlMode, ControlOutput, Gains, Limits, Measurement, Setpoints};
 mod clock;
@@ -470,11 +471,13 @@ impl Simulator {
     /// current step (for ramped inputs).
     fn sample(&mut self, elapsed: f64) {
         // The rotor health is already the controller's (`apply_surroundings`).
-        let measurement = Measurement::from_state(self.plant.state());
+        let state = self.plant.state();
+        let measurement = Measurement::from_state(state);
+        let tilt = Tilt::of_quaternion(&state.attitude, &measurement.euler);
         let setpoints = self.inputs_at(elapsed);
-        let control = self
-            .controller
-            .update(&measurement, &setpoints, self.params.control_period);
+        let control =
+            self.controller
+                .update_with_tilt(&measurement, &tilt, &setpoints, self.params.control_period);
         // The allocation never returns a non-finite speed. The plant reads the
         // speeds before the output is copied into `self.control`: read from
         // the copy, they waited for the copy's wide loads of the fresh
@@ -502,6 +505,12 @@ impl Simulator {
     pub fn check_clocks(&self, control_period_min: f64) -> Result<(), String> {
         self.controller_clock.check("controller", control_period_min)?;
         self.sensors.check_clocks()
+    }
+
+    /// Checks the controller of a simulator decoded from bytes: see
+    /// [`CascadedPid::check_derived`].
+    pub fn check_controller(&self) -> Result<(), String> {
+        self.controller.check_derived()
     }
 
     /// The plant.

@@ -47,23 +47,53 @@ use crate::model::EulerAngles;
 /// 0.06 deg of +-90 deg), where the Euler rates are undefined.
 const COS_PITCH_MIN: f64 = 1e-3;
 
-/// Sines and cosines of a measured roll and pitch. The Euler-rate kinematics
-/// and the thrust's tilt compensation both need them: a sample takes them
-/// once (`sin_cos` is `sin` and `cos`, so the values are the same bits).
+/// Sines and cosines of a measured roll, pitch and yaw. The Euler-rate
+/// kinematics, the thrust's tilt compensation and the horizontal loops'
+/// rotation into the heading all need them: a sample takes them once, from
+/// the quaternion's components where it has one ([`Tilt::of_quaternion`]:
+/// two square roots and four divisions instead of three `sin_cos`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tilt {
     /// sin(roll), cos(roll).
     pub roll: (f64, f64),
     /// sin(pitch), cos(pitch).
     pub pitch: (f64, f64),
+    /// sin(yaw), cos(yaw).
+    pub yaw: (f64, f64),
 }
 
 impl Tilt {
-    /// The sines and cosines of `angles`' roll and pitch.
+    /// The sines and cosines of `angles`.
     pub fn of(angles: &EulerAngles) -> Self {
         Self {
             roll: math::sin_cos(angles.roll),
             pitch: math::sin_cos(angles.pitch),
+            yaw: math::sin_cos(angles.yaw),
+        }
+    }
+
+    /// The sines and cosines of the ZYX angles of the unit quaternion `q`,
+    /// whose angles are `angles` ([`EulerAngles::from_quaternion`]), from the
+    /// same components the angles' `atan2` take: `(a, b) = cos(pitch)
+    /// (sin roll, cos roll)`, `(c, d) = cos(pitch) (sin yaw, cos yaw)`, so each
+    /// pair divided by its length. Within a few ulp of `sin_cos` of the
+    /// angles. At gimbal lock (where [`EulerAngles::from_quaternion`] sets the
+    /// roll to 0) the sines of `angles` themselves.
+    pub fn of_quaternion(q: &nalgebra::Quaternion<f64>, angles: &EulerAngles) -> Self {
+        let (q0, q1, q2, q3) = (q.w, q.i, q.j, q.k);
+        let (a, b) = (2.0 * (q0 * q1 + q2 * q3), 1.0 - 2.0 * (q1 * q1 + q2 * q2));
+        let (c, d) = (2.0 * (q0 * q3 + q1 * q2), 1.0 - 2.0 * (q2 * q2 + q3 * q3));
+        let sin_pitch = 2.0 * (q0 * q2 - q1 * q3);
+        let (roll_length, yaw_length) = ((a * a + b * b).sqrt(), (c * c + d * d).sqrt());
+        // At gimbal lock the pairs' lengths (cos pitch) vanish; NaN components
+        // (a corrupt state) take the same way, and `of` passes them on.
+        if !(sin_pitch.abs() < crate::model::euler::GIMBAL_LOCK && roll_length > 0.0 && yaw_length > 0.0) {
+            return Self::of(angles);
+        }
+        Self {
+            roll: (a / roll_length, b / roll_length),
+            pitch: (sin_pitch, roll_length),
+            yaw: (c / yaw_length, d / yaw_length),
         }
     }
 }

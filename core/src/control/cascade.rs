@@ -270,6 +270,9 @@ pub struct CascadedPid {
     health: [f64; ROTOR_COUNT],
     mass: f64,
     g: f64,
+    /// cos(tilt_compensation_max), floored at 0: the tilt compensation's
+    /// floor, taken once per change of the limits rather than at every sample.
+    tilt_cos_min: f64,
 }
 
 impl CascadedPid {
@@ -301,6 +304,7 @@ impl CascadedPid {
             health: [1.0; ROTOR_COUNT],
             mass: airframe.mass,
             g: airframe.g,
+            tilt_cos_min: 0.0,
         };
         controller.set_limits(limits);
         controller
@@ -340,6 +344,20 @@ impl CascadedPid {
         self.horizontal.vy.gains = gains.vy;
     }
 
+    /// Checks what the controller derives from its limits against them (for
+    /// a controller decoded from bytes, an FMU state): the tilt
+    /// compensation's floor must be cos(tilt_compensation_max), floored at 0.
+    pub fn check_derived(&self) -> Result<(), String> {
+        let floor = math::cos(self.limits.tilt_compensation_max).max(0.0);
+        if self.tilt_cos_min.to_bits() != floor.to_bits() {
+            return Err(format!(
+                "the controller's tilt-compensation floor {} is not cos(tilt_compensation_max) = {floor}",
+                self.tilt_cos_min
+            ));
+        }
+        Ok(())
+    }
+
     /// The limits in use.
     pub fn limits(&self) -> &Limits {
         &self.limits
@@ -348,6 +366,7 @@ impl CascadedPid {
     /// Replaces the limits (negative values count by magnitude).
     pub fn set_limits(&mut self, limits: Limits) {
         self.limits = limits;
+        self.tilt_cos_min = math::cos(limits.tilt_compensation_max).max(0.0);
         let vz_max = limits.vz_max.abs();
         self.altitude.z.set_limits(-vz_max, vz_max);
         // Thrust can't pull down (a >= -g) nor exceed T_max (a <= T_max/m - g).
@@ -404,6 +423,18 @@ impl CascadedPid {
     /// sample period `dt` (s). The caller holds the returned rotor speeds until
     /// the next sample.
     pub fn update(&mut self, measurement: &Measurement, setpoints: &Setpoints, dt: f64) -> ControlOutput {
+        self.update_with_tilt(measurement, &Tilt::of(&measurement.euler), setpoints, dt)
+    }
+
+    /// [`Self::update`] with the sines and cosines of the measured angles
+    /// already taken (by the plant, from its quaternion: [`Tilt::of_quaternion`]).
+    pub fn update_with_tilt(
+        &mut self,
+        measurement: &Measurement,
+        tilt: &Tilt,
+        setpoints: &Setpoints,
+        dt: f64,
+    ) -> ControlOutput {
         let m = measurement;
         let (attitude_ref, velocity_xy_ref) = match self.mode {
             ControlMode::MotorSpeeds => return self.pass_through(m, setpoints),
@@ -419,11 +450,11 @@ impl CascadedPid {
                 )
             }
             ControlMode::Position => {
-                let h = self.horizontal.update(
+                let h = self.horizontal.update_with_heading(
                     Vector2::new(setpoints.x, setpoints.y),
                     m.position.xy(),
                     m.velocity.xy(),
-                    m.euler.yaw,
+                    tilt.yaw,
                     dt,
                 );
                 (
@@ -441,14 +472,13 @@ impl CascadedPid {
             mass: self.mass,
             g: self.g,
             thrust_max: self.allocator.thrust_max(),
-            tilt_cos_min: math::cos(self.limits.tilt_compensation_max).max(0.0),
+            tilt_cos_min: self.tilt_cos_min,
         };
-        let tilt = Tilt::of(&m.euler);
         let wrench = Wrench {
             thrust: thrust_model.thrust_of_cosines(vertical.accel_cmd, tilt.roll.1, tilt.pitch.1),
             torque: self
                 .attitude
-                .update_with_tilt(&attitude_ref, &m.euler, &tilt, &m.rates, dt),
+                .update_with_tilt(&attitude_ref, &m.euler, tilt, &m.rates, dt),
         };
         let Allocated {
             rotor_speeds,

@@ -40,7 +40,8 @@ use crate::math;
 /// this also bounds the tilt of the thrust axis, `acos(cos roll cos pitch)`.
 pub fn limit_tilt(roll: f64, pitch: f64, tilt_max: f64) -> (f64, f64) {
     let tilt_max = tilt_max.max(0.0);
-    let norm = math::hypot(roll, pitch);
+    // Angles are far from hypot's overflow and underflow: the plain root.
+    let norm = (roll * roll + pitch * pitch).sqrt();
     if norm > tilt_max {
         let scale = tilt_max / norm;
         (roll * scale, pitch * scale)
@@ -135,6 +136,18 @@ impl HorizontalController {
         yaw: f64,
         dt: f64,
     ) -> HorizontalOutput {
+        self.update_with_heading(reference, position, velocity, math::sin_cos(yaw), dt)
+    }
+
+    /// [`Self::update`] with the heading as `(sin yaw, cos yaw)`.
+    pub fn update_with_heading(
+        &mut self,
+        reference: Vector2<f64>,
+        position: Vector2<f64>,
+        velocity: Vector2<f64>,
+        (sin_yaw, cos_yaw): (f64, f64),
+        dt: f64,
+    ) -> HorizontalOutput {
         // (34), derivative on the measured velocity. The vector limit acts on
         // the loops' unclamped outputs, so that a far set point is approached
         // in a straight line; each loop's own clamp at +-v_max only serves its
@@ -152,7 +165,6 @@ impl HorizontalController {
         // (35), derivative on the differenced measured velocity (see module docs).
         let ux = self.vx.update_differencing(velocity_ref.x, velocity.x, dt);
         let uy = self.vy.update_differencing(velocity_ref.y, velocity.y, dt);
-        let (sin_yaw, cos_yaw) = math::sin_cos(yaw);
         let forward = cos_yaw * ux + sin_yaw * uy;
         let left = -sin_yaw * ux + cos_yaw * uy;
         let (roll_ref, pitch_ref) = limit_tilt(-left, forward, self.tilt_max);

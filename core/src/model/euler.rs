@@ -38,7 +38,7 @@ impl Default for EulerAngles {
 
 /// Closer than this to |sin(pitch)| = 1, roll and yaw are not separable and
 /// the angle is attributed to yaw alone (roll = 0).
-const GIMBAL_LOCK: f64 = 1.0 - 1e-12;
+pub(crate) const GIMBAL_LOCK: f64 = 1.0 - 1e-12;
 
 impl<T: InverseTrig> EulerAngles<T> {
     /// Angles of a unit quaternion (scalar first). At pitch = +-90 deg, where

@@ -136,9 +136,20 @@ impl Hexacopter {
         command: &[f64; ROTOR_COUNT],
         surroundings: &Surroundings,
     ) -> Result<(), RotorSpeedError> {
+        let held = self.command;
         self.store_command(command)?;
-        self.surroundings = *surroundings;
-        self.update_held_loads();
+        // An importer that holds its inputs sets the same ones every step:
+        // the same clamped command and surroundings, bit for bit, keep the
+        // held loads computed from them.
+        let same_command = held
+            .iter()
+            .zip(&self.command)
+            .fold(0, |d, (a, b)| d | (a.to_bits() ^ b.to_bits()))
+            == 0;
+        if !(same_command && surroundings.same_bits(&self.surroundings)) {
+            self.surroundings = *surroundings;
+            self.update_held_loads();
+        }
         self.rotors_follow_command();
         Ok(())
     }

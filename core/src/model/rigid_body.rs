@@ -269,7 +269,9 @@ pub fn derivative_with<T: RealField + Copy, const EXTRAS: bool>(
         body_z_in_earth(&s.attitude) * (loads.thrust / body.mass) - Vector3::new(zero, zero, body.g);
     if EXTRAS {
         // m dv/dt = G + Q(q) ([0, 0, T] + F_body) + F_ext.
-        acceleration += (rotation_matrix(&s.attitude) * loads.force_body + loads.force_earth) / body.mass;
+        // Times 1 / m for the reason given for the inertia below.
+        acceleration +=
+            (rotation_matrix(&s.attitude) * loads.force_body + loads.force_earth) * (T::one() / body.mass);
     }
     // (12)-(14): dq/dt = 1/2 q (x) (0, nu).
     let attitude_rate = s.attitude * Quaternion::from_imag(nu) * convert::<f64, T>(0.5);
@@ -286,6 +288,9 @@ pub fn derivative_with<T: RealField + Copy, const EXTRAS: bool>(
         position: s.velocity,
         velocity: acceleration,
         attitude: attitude_rate,
-        rates: net_torque.component_div(&body.inertia),
+        // Times the inverse, not divided: the inverse does not depend on the
+        // state, so it is ready early, and the product is 4 cycles on the
+        // path from one RK4 stage to the next where the quotient was 14.
+        rates: net_torque.component_mul(&body.inertia.map(|j| T::one() / j)),
     }
 }

@@ -96,6 +96,21 @@ impl Allocation {
         }
     }
 
+    /// The allocation matrix times `squares` (per rotor, (rad/s)^2): thrust
+    /// (N) and torques (N m), eqs. (17)-(21). In any scalar and without a copy
+    /// of the matrix converted into it, summed over the rotors in nalgebra's
+    /// order of `matrix * squares` (column 0 scaled, then each next column
+    /// added), so that the f64 bits are that product's.
+    pub fn times<T: RealField + Copy>(&self, squares: &[T; ROTOR_COUNT]) -> [T; 4] {
+        let column = |j: usize| -> [T; 4] {
+            std::array::from_fn(|i| convert::<f64, T>(self.matrix[(i, j)]) * squares[j])
+        };
+        (1..ROTOR_COUNT).fold(column(0), |sum, j| {
+            let c = column(j);
+            std::array::from_fn(|i| c[i] + sum[i])
+        })
+    }
+
     /// Signed rotor speed sum sum_i s_i w_i (rad/s) = -w_r of eq. (22); times
     /// J_r it is the rotors' angular momentum along body +z. In any scalar, so
     /// that the plant, its held loads and the Jacobians sum in one order.

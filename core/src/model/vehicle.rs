@@ -28,7 +28,7 @@
 //! - `m dv/dt = G + Q(q) ([0, 0, T] + F_body + sum F_i) + F_ext`;
 //!   `J dnu/dt = tau + sum r_i x F_i + tau_ext - nu x (J nu) - nu x h - dh/dt`.
 
-use nalgebra::{convert, RealField, SMatrix, SVector, Scalar, Vector3};
+use nalgebra::{convert, RealField, SMatrix, Scalar, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::integrator::OdeState;
@@ -172,7 +172,9 @@ impl Vehicle {
     pub fn new(airframe: &Airframe, rotors: &[Rotor; ROTOR_COUNT]) -> Self {
         let hubs = SMatrix::<f64, 3, ROTOR_COUNT>::from_fn(|row, i| {
             let (sin_a, cos_a) = math::sin_cos(rotors[i].azimuth_deg.to_radians());
-            airframe.arm_length * [cos_a, sin_a, 0.0][row]
+            // In the rotor plane: z is 0 whatever the arm length
+            // (`Self::h_forces` sums on that).
+            [airframe.arm_length * cos_a, airframe.arm_length * sin_a, 0.0][row]
         });
         Self {
             body: MassProperties {
@@ -240,9 +242,9 @@ impl Vehicle {
         w: &[T; ROTOR_COUNT],
         eta: &[T; ROTOR_COUNT],
     ) -> (T, Vector3<T>) {
-        let matrix = self.allocation.matrix.map(convert::<f64, T>);
-        let weighted = SVector::<T, ROTOR_COUNT>::from_fn(|i, _| eta[i] * (w[i] * w[i]));
-        let u = matrix * weighted;
+        let u = self
+            .allocation
+            .times(&std::array::from_fn(|i| eta[i] * (w[i] * w[i])));
         (u[0], Vector3::new(u[1], u[2], u[3]))
     }
 
@@ -298,19 +300,49 @@ impl Vehicle {
         } else {
             Vector3::zeros()
         };
-        let k_d: T = convert(self.rotor_drag);
         if self.rotor_drag != 0.0 {
-            for i in 0..ROTOR_COUNT {
-                let hub = self.hubs.column(i).map(convert::<f64, T>);
-                let local = air + s.rates.cross(&hub);
-                let scale = -k_d * eta[i] * w[i];
-                let h_force = Vector3::new(local.x * scale, local.y * scale, T::zero());
-                force += h_force;
-                loads.torque += hub.cross(&h_force);
-            }
+            let (force_xy, torque_z) = self.h_forces(&air, &s.rates, w, eta);
+            force.x += force_xy.0;
+            force.y += force_xy.1;
+            loads.torque.z += torque_z;
         }
         loads.force_body = force;
         loads
+    }
+
+    /// The rotors' H-forces in the air `air` (body frame, m/s) at body rates
+    /// `rates` (rad/s): rotor i at hub `r_i` meets the air at `v_i = air +
+    /// rates x r_i` and feels `-k_d eta_i w_i` times its in-plane part; their
+    /// sum (N) along body x and y and their moment about the centre, which
+    /// for hubs in the rotor plane (z = 0, as [`Self::new`] puts them; the
+    /// hubs' z is not read) is along z only (N m). Summed over the rotors in closed form, with
+    /// `s_i = -k_d eta_i w_i`: `F_x = S air_x - r (sum s_i y_i)`, `F_y = S
+    /// air_y + r (sum s_i x_i)`, `tau_z = air_y (sum s_i x_i) - air_x (sum s_i
+    /// y_i) + r (sum s_i |r_i|^2)`, `S = sum s_i`: four sums instead of a
+    /// cross product and a moment per rotor.
+    fn h_forces<T: RealField + Copy>(
+        &self,
+        air: &Vector3<T>,
+        rates: &Vector3<T>,
+        w: &[T; ROTOR_COUNT],
+        eta: &[T; ROTOR_COUNT],
+    ) -> ((T, T), T) {
+        let k_d: T = convert(self.rotor_drag);
+        let zero = T::zero();
+        let (mut sum, mut sum_x, mut sum_y, mut sum_r2) = (zero, zero, zero, zero);
+        for i in 0..ROTOR_COUNT {
+            let s_i = -k_d * eta[i] * w[i];
+            let (x, y): (T, T) = (convert(self.hubs[(0, i)]), convert(self.hubs[(1, i)]));
+            sum += s_i;
+            sum_x += s_i * x;
+            sum_y += s_i * y;
+            sum_r2 += s_i * (x * x + y * y);
+        }
+        let r = rates.z;
+        (
+            (sum * air.x - r * sum_y, sum * air.y + r * sum_x),
+            air.y * sum_x - air.x * sum_y + r * sum_r2,
+        )
     }
 
     /// The loads without drag, which need no state: the rotors' wrench and

@@ -170,6 +170,7 @@ impl SerializableModel for Controller {
         }
         self.clock
             .check("controller", crate::fmus::parameters::CONTROL_PERIOD_MIN)?;
+        self.pid.check_derived()?;
         self.params
             .airframe
             .validate()

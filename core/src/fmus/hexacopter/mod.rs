@@ -154,6 +154,7 @@ impl SerializableModel for Simulator {
             return Err(format!("time {time} is not finite"));
         }
         self.check_clocks(CONTROL_PERIOD_MIN)?;
+        self.check_controller()?;
         // The rigid-body state is not checked: a state the FMU wrote must load
         // again, even one whose motion overflowed; the checksum guards the bytes.
         let plant = self.plant();
