@@ -7,8 +7,8 @@ hexacopter --target-dir target/prof` (the shipped one is stripped).
 
     python benches/step_profile.py LIB XML [BASELINE_LIB BASELINE_XML]
 
-Runs `target/fmu_step` (built by `cargo xtask bench`) in its cases mode0_off
-and mode2_off for 20000 steps per part.
+Runs `target/fmu_step` (built by `cargo xtask bench`) for 20000 steps per
+part: mode 0 and mode 2 with the extras off, then both with every extra on.
 """
 
 import pathlib
@@ -19,6 +19,7 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 STEPS = 20000
 CASES = ("mode0_off", "mode2_off")
+EXTRAS_CASES = ("mode0_on", "mode2_on")
 
 # (part, the function whose inclusive count it is); None: the whole step.
 FUNCTIONS = [
@@ -44,6 +45,24 @@ def count(library, xml, case, function):
     return int(collected.group(1)) / STEPS
 
 
+# With every extra on: the physics' parts (its four evaluations of the
+# vehicle's loads and derivative) and the IMU's samples.
+EXTRAS_FUNCTIONS = [
+    ("total", "fmi2DoStep"),
+    ("physics sub-step (RK4 of the 19 states, ground test)", "*Hexacopter::advance*"),
+    ("physics: the vehicle's loads (rotors, lag, drag and H-forces, external loads)", "*Vehicle::loads*"),
+    ("IMU samples (their share of a step: one in four)", "*take_sample*"),
+    ("IMU: the Gaussian noise", "*GaussianNoise::normal_pair*"),
+    ("controller sample", "*Simulator::sample*"),
+]
+
+
+def extras_profile(library, xml):
+    """{case: {part: instructions per step}} with every extra on."""
+    return {case: {part: count(library, xml, case, function) for part, function in EXTRAS_FUNCTIONS}
+            for case in EXTRAS_CASES}
+
+
 def profile(library, xml):
     """{case: {part: instructions per step}}, with the derived parts."""
     out = {}
@@ -52,7 +71,7 @@ def profile(library, xml):
         cascade = parts["sample: the cascade (PIDs, trigonometry, allocation)"]
         parts["sample: the rest of the cascade (trigonometry, altitude, thrust, Euler rates, limits)"] = (
             cascade - parts["sample: the nine PIDs"] - parts["sample: allocation"])
-        parts["sample: measurement, set points, output"] = (
+        parts["sample: measurement (with the sines from the quaternion), set points, output"] = (
             parts["controller sample"] - cascade - parts["sample: Euler angles of the quaternion"]
             - parts["sample: the plant's held loads of the new command"])
         parts["FMI layer and simulator (checks, clocks, inputs; the held loads in mode 0)"] = (
@@ -71,7 +90,7 @@ ORDER = [
     "sample: allocation",
     "sample: the rest of the cascade (trigonometry, altitude, thrust, Euler rates, limits)",
     "sample: the plant's held loads of the new command",
-    "sample: measurement, set points, output",
+    "sample: measurement (with the sines from the quaternion), set points, output",
     "total",
 ]
 
@@ -86,7 +105,23 @@ def main():
         print("| part | mode 0 | mode 2 |\n|---|---|---|")
         for part in ORDER:
             print(f"| {part} | {now['mode0_off'][part]:.0f} | {now['mode2_off'][part]:.0f} |")
-        return
+    else:
+        print_comparison(before, now)
+    extras = extras_profile(*args[:2])
+    extras_before = extras_profile(*args[2:]) if len(args) == 4 else None
+    print("\nEvery extra on:\n")
+    if extras_before is None:
+        print("| part | mode 0 | mode 2 |\n|---|---|---|")
+    else:
+        print("| part | mode 0 before | mode 0 now | mode 2 before | mode 2 now |\n|---|---|---|---|---|")
+    for part, _ in EXTRAS_FUNCTIONS[1:] + EXTRAS_FUNCTIONS[:1]:
+        runs = [extras] if extras_before is None else [extras_before, extras]
+        cells = [f"{p[case][part]:.0f}" for case in EXTRAS_CASES for p in runs]
+        print(f"| {part} | " + " | ".join(cells) + " |")
+
+
+def print_comparison(before, now):
+    """The parts of both libraries side by side."""
     print("| part | mode 0 before | mode 0 now | mode 2 before | mode 2 now |\n|---|---|---|---|---|")
     for part in ORDER:
         cells = [f"{p[case][part]:.0f}" for case in CASES for p in (before, now)]

@@ -224,10 +224,13 @@ impl Vehicle {
         if !self.has_motor_dynamics() {
             return (*command, [T::zero(); ROTOR_COUNT]);
         }
-        let (up, down): (T, T) = (convert(self.lag.up), convert(self.lag.down));
+        // Times the inverse time constants: they do not depend on the state,
+        // so the two divisions are off the path from one RK4 stage to the
+        // next, where six were.
+        let (up, down): (T, T) = (convert(1.0 / self.lag.up), convert(1.0 / self.lag.down));
         let rates = std::array::from_fn(|i| {
             let (c, w) = (command[i], rotors[i]);
-            (c - w) / if c > w { up } else { down }
+            (c - w) * if c > w { up } else { down }
         });
         (*rotors, rates)
     }
