@@ -29,6 +29,10 @@ Every key of a study file, the metrics and the results: docs/studies.md.
   order in which they finish.
 - Each task is a batch of flights; a worker unpacks and instantiates each
   FMU once and resets it (fmi2Reset) between flights.
+- A scenario flight steps straight through ctypes (fmi2DoStep, then
+  fmi2GetReal of the recorded outputs into that step's row of a
+  preallocated array); `--loop fmpy` steps through fmpy's FMU2Slave methods
+  instead, the reference, which gives the same table bit for bit, slower.
 - Nothing is lost: a batch whose worker dies is run again by Dask elsewhere
   (its result does not depend on where it runs); a flight that fails (an FMU
   error, a value out of range) is a row with status "failed" and the message;
@@ -49,7 +53,7 @@ import time
 import tomllib
 import xml.etree.ElementTree as ET
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -81,6 +85,8 @@ class Study:
     # From when the position error counts for `success`: "arrival", "event", a time (s), or None for the
     # default, "event" in a flight with an event and "arrival" in one without.
     error_from: str | float | None = None
+    # The scenario as read (scenario.load), once per Study: once per batch on a worker (`run_batch` reads the study).
+    loaded: object = field(default=None, repr=False, compare=False)
 
 
 KINDS = {"scale", "parameter", "wind_speed", "wind_direction", "lost_rotor", "loss_time", "outage_time",
@@ -186,7 +192,9 @@ def draw(study, index):
 def flight_plan(study, values, nominal):
     """Start values, time-stamped input changes and the event time (that of
     the last rotor-health change, None without one) of one flight."""
-    scenario = load(study.scenario, airframe=study.airframe)
+    if study.loaded is None:
+        study.loaded = load(study.scenario, airframe=study.airframe)
+    scenario = study.loaded
     parameters = dict(scenario.parameters)
     kinds = {study.samples[n]["kind"]: n for n in study.samples}
     if "outage_time" in kinds or "outage_duration" in kinds:
@@ -253,6 +261,47 @@ def _slave(fmu_path, component=None):
     return _FMUS[key][:4]
 
 
+@dataclass
+class Functions:
+    """The FMI functions of the stepping loops of one instance, bound once
+    straight to its library (not through fmpy's methods) with their argtypes
+    and restype: each returns its status, which the caller checks. The array
+    arguments are void pointers, so fmi2GetReal can write into a row of a
+    numpy array by its address; `component` and `true` are ready ctypes
+    values."""
+    do_step: object  # fmi2DoStep(c, t, h, noSetFMUStatePriorToCurrentPoint)
+    get: object  # fmi2GetReal(c, vr, nvr, value)
+    set: object  # fmi2SetReal(c, vr, nvr, value)
+    component: ctypes.c_void_p
+    true: ctypes.c_int
+
+
+_FUNCTIONS = {}  # per worker process: id(instance) -> Functions (the instances live as long as the process)
+
+
+def _functions(slave):
+    """The `Functions` of an fmpy FMU2Slave, bound on first use."""
+    if id(slave) not in _FUNCTIONS:
+        def bind(name, *argtypes):
+            f = slave.dll[name]  # a function object of its own: fmpy's keeps its argtypes
+            f.argtypes, f.restype = list(argtypes), ctypes.c_int
+            return f
+
+        c, vr, real = ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p
+        _FUNCTIONS[id(slave)] = Functions(
+            do_step=bind("fmi2DoStep", c, ctypes.c_double, ctypes.c_double, ctypes.c_int),
+            get=bind("fmi2GetReal", c, vr, ctypes.c_size_t, real),
+            set=bind("fmi2SetReal", c, vr, ctypes.c_size_t, real),
+            component=ctypes.c_void_p(slave.component), true=ctypes.c_int(1))
+    return _FUNCTIONS[id(slave)]
+
+
+def _failed(function, status):
+    """The exception fmpy raises for a status worse than fmi2Warning, with its message."""
+    from fmpy.fmi1 import FMICallException
+    return FMICallException(function=function, status=status)
+
+
 def _set(slave, variables, name, value):
     v = variables[name]
     if v.type == "Real":
@@ -315,15 +364,16 @@ def _row(index, values):
             "status": "ok", "message": ""}
 
 
-def fly(study, fmu_path, index):
+def fly(study, fmu_path, index, loop="ctypes"):
     """Flight `index` of a scenario or a system: its row (run, drawn values,
-    metrics, status, message) and the seconds spent inside FMI calls."""
+    metrics, status, message) and the seconds spent inside FMI calls; `loop`
+    as in `simulate_scenario` (a system flight always goes through ctypes)."""
     values = draw(study, index)
     row = _row(index, values)
     seconds = 0.0
     try:
         if study.system is None:
-            times, out, event_time, target, seconds = simulate_scenario(study, fmu_path, values)
+            times, out, event_time, target, seconds = simulate_scenario(study, fmu_path, values, loop)
         else:
             times, out, event_time, target, seconds = simulate_system(study, values)
         row |= metrics(study, times, {n: out[:, i] for i, n in enumerate(RECORDED)}, event_time, target)
@@ -341,10 +391,37 @@ def _logged(study, fmu_path):
     return [f"{c}: {m}" for c, u in (system.components.items() if system else []) for m in u.log]
 
 
-def simulate_scenario(study, fmu_path, values):
+LOOPS = ("ctypes", "fmpy")  # how a scenario flight steps: the first is the default
+
+
+def simulate_scenario(study, fmu_path, values, loop="ctypes"):
     """One flight of the scenario with the drawn `values`: the times, the
     `RECORDED` outputs after each step (one row a step), the event time (None
-    without an event), the set point and the seconds spent in FMI calls."""
+    without an event), the set point and the seconds spent in FMI calls.
+    `loop` says how it steps: "ctypes" (the default) calls fmi2DoStep and
+    fmi2GetReal straight through ctypes, each step's outputs read into their
+    row of a preallocated array; "fmpy" through fmpy's FMU2Slave methods, the
+    reference, whose times and outputs the first gives bit for bit."""
+    if loop not in LOOPS:
+        raise ValueError(f"loop {loop!r}: give one of {', '.join(map(repr, LOOPS))}")
+    slave, variables, events, event_time, target, clock = start_scenario(study, fmu_path, values)
+    steps = round(study.stop_time / study.step)
+    if loop == "ctypes":
+        out = _steps_ctypes(slave, variables, events, steps, study.step)
+        fmi_seconds = time.perf_counter() - clock
+    else:
+        fmi_seconds = time.perf_counter() - clock
+        out, seconds = _steps_fmpy(slave, variables, events, steps, study.step)
+        fmi_seconds += seconds
+    return (np.arange(steps) + 1) * study.step, out, event_time, target, fmi_seconds
+
+
+def start_scenario(study, fmu_path, values):
+    """A scenario flight up to its first step, on this process's instance:
+    the plan of the drawn `values`, then the instance reset, set up from 0 to
+    `stop_time`, given its start values and initialized. Returns the instance,
+    its variables, the events (rows of input changes), the event time, the
+    set point and the perf_counter time at which the FMI calls began."""
     slave, variables, nominal, log = _slave(fmu_path)
     log.clear()
     parameters, events, event_time = flight_plan(study, values, nominal)
@@ -358,22 +435,98 @@ def simulate_scenario(study, fmu_path, values):
         _set(slave, variables, name, value)
     slave.enterInitializationMode()
     slave.exitInitializationMode()
-    fmi_seconds = time.perf_counter() - clock
-    steps = round(study.stop_time / study.step)
+    return slave, variables, events, event_time, target, clock
+
+
+def _steps_fmpy(slave, variables, events, steps, h):
+    """The steps of a scenario flight through fmpy's FMU2Slave methods: at
+    each step from t = k h, the events due at t are set, the FMU steps, the
+    `RECORDED` outputs are read; the outputs and the seconds in those calls."""
     refs = [variables[n].valueReference for n in RECORDED]
     out = np.empty((steps, len(RECORDED)))
     pending = list(events)
+    seconds = 0.0
     for k in range(steps):
-        t = k * study.step
+        t = k * h
         started = time.perf_counter()
         while pending and pending[0]["time"] <= t + 1e-9:
             for name, value in pending.pop(0).items():
                 if name != "time":
                     _set(slave, variables, name, value)
-        slave.doStep(currentCommunicationPoint=t, communicationStepSize=study.step)
+        slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         out[k] = slave.getReal(refs)
-        fmi_seconds += time.perf_counter() - started
-    return (np.arange(steps) + 1) * study.step, out, event_time, target, fmi_seconds
+        seconds += time.perf_counter() - started
+    return out, seconds
+
+
+def event_steps(events, steps, h):
+    """The events of a flight as (k, row): each row set at the start of step
+    k, the first from t = k h with row time <= t + 1e-9 (the test of the fmpy
+    loop), in their order; rows due after the last step are never set."""
+    due, k = [], 0
+    for row in events:
+        # Start a step or more before the row's time, then test each step as the fmpy loop does.
+        k = max(k, math.floor((row["time"] - 1e-9) / h) - 1)
+        while k < steps and not row["time"] <= k * h + 1e-9:
+            k += 1
+        if k >= steps:
+            break
+        due.append((k, row))
+    return due
+
+
+class _Flight:
+    """The preallocated side of a scenario flight straight through ctypes,
+    per instance and flight length (steps, h): the recorded outputs' value
+    references, the output array (one row a step), the address of each of its
+    rows and each step's communication point as ctypes values, so that a step
+    converts nothing."""
+
+    def __init__(self, slave, variables, steps, h):
+        self.functions = _functions(slave)
+        self.refs = (ctypes.c_uint * len(RECORDED))(*[variables[n].valueReference for n in RECORDED])
+        self.count = ctypes.c_size_t(len(RECORDED))
+        self.out = np.empty((steps, len(RECORDED)))
+        base, row = self.out.ctypes.data, self.out.strides[0]
+        self.rows = [ctypes.c_void_p(base + k * row) for k in range(steps)]
+        self.times = [ctypes.c_double(k * h) for k in range(steps)]
+        self.step = ctypes.c_double(h)
+
+
+_FLIGHTS = {}  # per worker process: (id(instance), steps, h) -> _Flight
+
+
+def flight_arrays(slave, variables, steps, h):
+    """The `_Flight` of this instance and flight length, made on first use."""
+    key = (id(slave), steps, h)
+    if key not in _FLIGHTS:
+        _FLIGHTS[key] = _Flight(slave, variables, steps, h)
+    return _FLIGHTS[key]
+
+
+def _steps_ctypes(slave, variables, events, steps, h):
+    """The steps of a scenario flight straight through ctypes: between the
+    steps at which events are due (`event_steps`, set through fmpy as in the
+    fmpy loop), fmi2DoStep from t = k h and fmi2GetReal of the `RECORDED`
+    outputs into row k of the preallocated array; a status worse than
+    fmi2Warning raises fmpy's exception, with fmpy's message. Returns a copy
+    of the array (the next flight on the instance reuses it)."""
+    f = flight_arrays(slave, variables, steps, h)
+    do_step, get_real = f.functions.do_step, f.functions.get
+    c, step, refs, count, true = f.functions.component, f.step, f.refs, f.count, f.functions.true
+    due = event_steps(events, steps, h)
+    starts = [k for k, _ in due]
+    for start, stop in zip([0, *starts], [*starts, steps]):
+        while due and due[0][0] == start:
+            for name, value in due.pop(0)[1].items():
+                if name != "time":
+                    _set(slave, variables, name, value)
+        for t, row in zip(f.times[start:stop], f.rows[start:stop]):
+            if (status := do_step(c, t, step, true)) > 1:
+                raise _failed("fmi2DoStep", status)
+            if (status := get_real(c, refs, count, row)) > 1:
+                raise _failed("fmi2GetReal", status)
+    return f.out.copy()
 
 
 # ---------------------------------------------------------------- system flights
@@ -391,8 +544,8 @@ class Component:
     bindings: dict
 
     def __post_init__(self):
-        functions = self.slave._functions
-        self.get, self.set, self.do_step = functions["fmi2GetReal"], functions["fmi2SetReal"], functions["fmi2DoStep"]
+        functions = _functions(self.slave)
+        self.get, self.set, self.do_step = functions.get, functions.set, functions.do_step
 
 
 @dataclass
@@ -577,13 +730,13 @@ def simulate_system(study, values, recorded=RECORDED):
     return (np.arange(steps) + 1) * h, out, event_time, target, time.perf_counter() - clock
 
 
-def run_batch(study_path, fmu_path, indices):
+def run_batch(study_path, fmu_path, indices, loop="ctypes"):
     """One task: flights `indices`; returns their rows and the batch's timing."""
     study = load_study(study_path)
     started = time.perf_counter()
     rows, fmi = [], 0.0
     for i in indices:
-        row, seconds = fly(study, fmu_path, i)
+        row, seconds = fly(study, fmu_path, i, loop)
         rows.append(row)
         fmi += seconds
     return rows, {"task_seconds": time.perf_counter() - started, "fmi_seconds": fmi, "flights": len(indices)}
@@ -614,14 +767,18 @@ def _progress(done, total, started, width=40):
 
 
 def run_study(study_path, fmu_path, out=None, scheduler=None, workers=None, runs=None, fresh=False,
-              max_batches=None, processes=True, cluster=None):
+              max_batches=None, processes=True, cluster=None, loop="ctypes"):
     """Runs the study (on `cluster`, or a scheduler address, or a new
     LocalCluster of `workers` processes, one thread each) and returns the
-    results table (pyarrow) and the timing of what was run now."""
+    results table (pyarrow) and the timing of what was run now. `loop` is how
+    a scenario flight steps (`simulate_scenario`): "ctypes", or "fmpy", the
+    reference, which gives the same table."""
     import pyarrow as pa
     import pyarrow.parquet as pq
     from dask.distributed import Client, LocalCluster, as_completed
 
+    if loop not in LOOPS:
+        raise ValueError(f"loop {loop!r}: give one of {', '.join(map(repr, LOOPS))}")
     study = load_study(study_path)
     n = runs or study.runs
     out = pathlib.Path(out or ROOT / "results" / "studies" / study.name)
@@ -644,7 +801,8 @@ def run_study(study_path, fmu_path, out=None, scheduler=None, workers=None, runs
     try:
         with Client(scheduler or cluster) as client:
             timing["workers"] = len(client.scheduler_info()["workers"])
-            futures = {client.submit(run_batch, str(study_path), str(fmu_path), b, key=f"{study.name}-{k}-{n}"): k
+            futures = {client.submit(run_batch, str(study_path), str(fmu_path), b, loop,
+                                     key=f"{study.name}-{k}-{n}-{loop}"): k
                        for k, b in todo}
             done = len(batches) - len(todo)
             _progress(done, len(batches), started)
@@ -722,9 +880,12 @@ def main():
     parser.add_argument("--workers", type=int, help="workers of the local cluster (default: one per core)")
     parser.add_argument("--runs", type=int, help="flights (default: the study's)")
     parser.add_argument("--fresh", action="store_true", help="forget the batches written by an earlier run")
+    parser.add_argument("--loop", choices=LOOPS, default=LOOPS[0],
+                        help="how a scenario flight steps: straight through ctypes (the default) or through fmpy's "
+                             "methods (the reference; the same table, slower)")
     args = parser.parse_args()
     table, timing = run_study(args.study, args.fmu, out=args.out, scheduler=args.scheduler, workers=args.workers,
-                              runs=args.runs, fresh=args.fresh)
+                              runs=args.runs, fresh=args.fresh, loop=args.loop)
     success = np.array(table.column("success").to_pylist())
     failed = sum(s != "ok" for s in table.column("status").to_pylist())
     flights, workers = timing["flights"], timing["workers"]

@@ -372,9 +372,120 @@ def test_a_bad_metrics_key_is_refused_when_the_study_is_read(tmp_path, line, mes
         st.load_study(approach_study(tmp_path, line + "\n"))
 
 
+# The scenario studies the two loops fly: the shipped one (a drawn loss between
+# steps, a drawn wind), the scenario's own loss at 15 s (an event on a step),
+# and the approach (no event after t = 0).
+OWN_LOSS = """
+name = "own_loss"
+title = "The scenario's own rotor loss"
+scenario = "rotor_loss"
+airframe = "typhoon_h480"
+runs = 3
+seed = 3
+stop_time = 20.0
+communication_step = 0.01
+[samples.mass_scale]
+kind = "scale"
+parameters = ["mass"]
+distribution = "uniform"
+low = 0.9
+high = 1.1
+"""
+
+
+def loop_study(tmp_path, name):
+    if name == "rotor_loss_dispersion":
+        return ROOT / "studies" / "rotor_loss_dispersion.toml"
+    if name == "approach":
+        return approach_study(tmp_path)
+    path = tmp_path / "own_loss.toml"
+    path.write_text(OWN_LOSS)
+    return path
+
+
+def same_row(a, b):
+    """Equal rows, a NaN equal to a NaN (the metrics of a failed flight)."""
+    nan = {k for k, v in a.items() if isinstance(v, float) and math.isnan(v)}
+    return a.keys() == b.keys() and nan == {k for k, v in b.items() if isinstance(v, float) and math.isnan(v)} \
+        and all(a[k] == b[k] for k in a if k not in nan)
+
+
+@pytest.mark.parametrize("name", ["rotor_loss_dispersion", "own_loss", "approach"])
+def test_the_ctypes_loop_flies_the_fmpy_loops_flights_bit_for_bit(tmp_path, fmu_path, name):
+    """Several flights of each study, flown by the fmpy loop and by the ctypes
+    loop in turn on the same instance: the same times and outputs to the
+    last bit, the same event time and set point, the same rows; an array the
+    ctypes loop returned stays as it was when the next flight reuses its
+    preallocated one."""
+    study = st.load_study(loop_study(tmp_path, name))
+    kept = []
+    for i in range(min(study.runs, 4)):
+        values = st.draw(study, i)
+        reference = st.simulate_scenario(study, fmu_path, values, loop="fmpy")
+        flown = st.simulate_scenario(study, fmu_path, values, loop="ctypes")
+        for a, b in zip(reference[:2], flown[:2]):
+            assert a.shape == b.shape and a.dtype == b.dtype == np.float64
+            assert np.array_equal(a, b) and a.tobytes() == b.tobytes(), (name, i)
+        assert reference[2:4] == flown[2:4]
+        assert np.all(np.isfinite(flown[1])) and flown[0][-1] == study.stop_time
+        kept.append((reference[1], flown[1]))
+        row, _ = st.fly(study, fmu_path, i, loop="ctypes")
+        assert row["status"] == "ok", row
+        assert same_row(row, st.fly(study, fmu_path, i, loop="fmpy")[0])
+    assert all(a.tobytes() == b.tobytes() for a, b in kept)
+
+
+def test_the_ctypes_loop_sets_each_event_at_the_step_the_fmpy_loop_does():
+    """`event_steps` against the fmpy loop's own test (an event is set at the
+    first step t = k h with its time <= t + 1e-9): times on a step, a hair
+    before and after one, between steps, at 0, after the last step."""
+    steps, h = 4500, 0.01
+    times = sorted([0.0, 0.0, 1e-10, 0.005, 10.0, 10.0 - 1e-10, 10.0 + 1e-10, 10.0 + 2e-9, 12.345678, 15.0, 15.0,
+                    33.333333333, 44.99, 44.99 + 1e-8, 45.0, 50.0])
+    events = [{"time": t, "rotor_health[1]": float(i)} for i, t in enumerate(times)]
+    expected, pending = [], list(events)
+    for k in range(steps):
+        while pending and pending[0]["time"] <= k * h + 1e-9:
+            expected.append((k, pending.pop(0)))
+    assert st.event_steps(events, steps, h) == expected
+    assert [k for k, _ in expected][:3] == [0, 0, 0] and len(expected) == len(times) - 3
+
+
+def test_the_two_loops_write_the_same_table(tmp_path, fmu_path):
+    """The short study through Dask with the fmpy loop and with the default
+    (ctypes) loop: the same table."""
+    path = short_study(tmp_path, runs=6, batch=3)
+    reference, _ = st.run_study(path, fmu_path, out=tmp_path / "fmpy", workers=1, loop="fmpy")
+    table, _ = st.run_study(path, fmu_path, out=tmp_path / "ctypes", workers=1)
+    assert set(table.column("status").to_pylist()) == {"ok"}
+    assert table.equals(reference)
+    with pytest.raises(ValueError, match="loop 'numpy'"):
+        st.run_study(path, fmu_path, out=tmp_path / "none", loop="numpy")
+
+
+@pytest.mark.parametrize("loop", st.LOOPS)
+def test_an_fmu_error_during_the_steps_is_a_failed_row_with_its_message(tmp_path, fmu_path, loop):
+    """A flight of 16.006 s at 10 ms steps: its 1601st fmi2DoStep would pass
+    the stop time, which the FMU refuses with an error. In either loop the
+    flight is a failed row with the FMU's message and fmpy's exception, the
+    same row; the next flight on the instance flies, as the fmpy loop flies it."""
+    path = short_study(tmp_path, runs=2, batch=2)
+    path.write_text(path.read_text().replace("stop_time = 16.0", "stop_time = 16.006"))
+    study = st.load_study(path)
+    row, _ = st.fly(study, fmu_path, 0, loop)
+    assert row["status"] == "failed" and not row["success"] and math.isnan(row["final_position_error"])
+    assert row["message"] == ("fmi2DoStep: step to 16.01 would pass stopTime = 16.006; "
+                              "FMICallException: fmi2DoStep failed with status 3 (error)."), row["message"]
+    assert same_row(row, st.fly(study, fmu_path, 0, "fmpy" if loop == "ctypes" else "ctypes")[0])
+    good = st.load_study(short_study(tmp_path, runs=2, batch=2))
+    after, _ = st.fly(good, fmu_path, 1, loop)
+    assert after["status"] == "ok" and after == st.fly(good, fmu_path, 1, "fmpy")[0]
+
+
 def test_the_throughput_bench_closes_its_clusters_quietly(fmu_path):
-    """benches/study_throughput.py starts and closes a one-worker and a
-    two-worker LocalCluster: its output holds its figures and nothing else,
+    """benches/study_throughput.py starts and closes two one-worker (the fmpy
+    and the ctypes loop) and a two-worker LocalCluster: its output holds its
+    figures, the two loops' tables equal, and nothing else,
     no Dask traceback (a CommClosedError was once printed at the close of the
     one-worker cluster: the client is closed before the cluster)."""
     import subprocess
@@ -384,5 +495,9 @@ def test_the_throughput_bench_closes_its_clusters_quietly(fmu_path):
     noise = [line for line in (done.stdout + done.stderr).splitlines()
              if re.search(r"traceback|error|warning", line, re.I)]
     assert noise == []
-    assert re.search(r"1 worker\(s\): 4 flights in [0-9.]+ s", done.stdout), done.stdout
+    for loop, workers in [("fmpy", 1), ("ctypes", 1), ("ctypes", 2)]:
+        assert re.search(rf"{loop} loop, {workers} worker\(s\): 4 flights in [0-9.]+ s", done.stdout), done.stdout
+    assert "the two loops' tables are equal: True" in done.stdout
+    assert "ctypes loop over fmpy loop, one worker" in done.stdout
     assert "speed-up of 2 workers over 1" in done.stdout
+    assert len(re.findall(r"the FMU's own share of a flight, \w+ loop: [0-9.]+ ms", done.stdout)) == 2
