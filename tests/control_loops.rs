@@ -273,3 +273,57 @@ fn gain_presets_are_the_papers_tables() {
     assert_eq!(t5.vx, PidGains::pd(0.2, 0.1));
     assert_eq!(t5.vy, PidGains::pd(0.3, 0.2));
 }
+
+/// The controller's sines and cosines taken from the quaternion's components
+/// (`Tilt::of_quaternion`, what the plant's internal controller uses) against
+/// the sines and cosines of the Euler angles of the same quaternion (what
+/// the controller FMU, which is given the angles, uses), over attitudes of
+/// every orientation, near gimbal lock included; at gimbal lock the same
+/// bits. Both sides round a few times, about 1e-16 each, but the cosine of
+/// pitch is the length of a pair of components, whose square is |q|^4 -
+/// sin^2(pitch): it takes the norm's error whole (a normalized quaternion is
+/// of norm 1 to a few ulp, 4e-16 of |q|^4) and divides it by 2 cos(pitch).
+/// Roll's and yaw's pairs are divided by such lengths: the same bound,
+/// 1e-15 (1 + 1 / cos(pitch)).
+#[test]
+fn the_sines_from_the_quaternion_are_those_of_its_angles() {
+    use hexacopter::control::attitude::Tilt;
+    let mut seed = 20261218u64;
+    let mut uniform = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let near_lock = |pitch: f64, yaw: f64| {
+        EulerAngles {
+            roll: 0.3,
+            pitch,
+            yaw,
+        }
+        .to_quaternion()
+    };
+    let mut quaternions: Vec<Quaternion<f64>> = (0..20_000)
+        .map(|_| Quaternion::new(uniform(), uniform(), uniform(), uniform()).normalize())
+        .collect();
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    quaternions.extend([1.5, half_pi - 1e-3, half_pi - 1e-4, 1e-4 - half_pi].map(|p| near_lock(p, 2.0)));
+    for q in quaternions {
+        let angles = EulerAngles::from_quaternion(&q);
+        let (ours, theirs) = (Tilt::of_quaternion(&q, &angles), Tilt::of(&angles));
+        let tolerance = 1e-15 * (1.0 + 1.0 / theirs.pitch.1.abs());
+        for (a, b) in
+            [ours.roll, ours.pitch, ours.yaw]
+                .into_iter()
+                .zip([theirs.roll, theirs.pitch, theirs.yaw])
+        {
+            assert!(
+                (a.0 - b.0).abs() <= tolerance && (a.1 - b.1).abs() <= tolerance,
+                "{q:?}: {a:?} vs {b:?}"
+            );
+        }
+    }
+    let locked = near_lock(std::f64::consts::FRAC_PI_2, 2.0);
+    let angles = EulerAngles::from_quaternion(&locked);
+    assert_eq!(Tilt::of_quaternion(&locked, &angles), Tilt::of(&angles));
+}

@@ -372,3 +372,73 @@ fn steady_wind_with_drag_tilts_a_position_holding_vehicle_to_balance_it() {
         assert!(sim.state().velocity.norm() < 1e-6);
     }
 }
+
+/// A small deterministic generator of numbers in [-1, 1) for the property
+/// checks below (a 64-bit LCG's top 53 bits).
+fn uniform(state: &mut u64) -> f64 {
+    *state = state
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+}
+
+/// The rotors' H-forces, which the vehicle sums over the rotors in closed
+/// form, against their definition rotor by rotor: rotor i at hub r_i meets
+/// the air at v_i = R^T (v - wind) + nu x r_i and feels -k_d eta_i w_i times
+/// v_i's in-plane part, at r_i. The vehicle without rotor drag gives the rest
+/// of the loads; the difference must be the sum of those forces and their
+/// moments, to rounding: a few ulp of the largest term, k_d w |v_i| ~ 0.5 N.
+#[test]
+fn the_h_forces_are_each_rotors_summed() {
+    use hexacopter::model::vehicle::Vehicle;
+    use hexacopter::model::{VehicleState, HEXA_X};
+    let airframe = Airframe {
+        rotor_drag: 8.06428e-5,
+        body_drag: [0.05, 0.05, 0.1],
+        ..Airframe::default()
+    };
+    let vehicle = Vehicle::new(&airframe, &HEXA_X);
+    let without = Vehicle::new(
+        &Airframe {
+            rotor_drag: 0.0,
+            ..airframe
+        },
+        &HEXA_X,
+    );
+    let mut seed = 20261218u64;
+    for _ in 0..1000 {
+        let mut u = || uniform(&mut seed);
+        let attitude = nalgebra::Quaternion::new(u(), u(), u(), u()).normalize();
+        let body = RigidBodyState {
+            position: Vector3::new(0.0, 0.0, 10.0),
+            velocity: Vector3::new(8.0 * u(), 8.0 * u(), 3.0 * u()),
+            attitude,
+            rates: Vector3::new(3.0 * u(), 3.0 * u(), 3.0 * u()),
+        };
+        let command: [f64; ROTOR_COUNT] = std::array::from_fn(|_| 300.0 + 200.0 * u());
+        let surroundings = Surroundings {
+            wind: Vector3::new(5.0 * u(), 5.0 * u(), u()),
+            health: std::array::from_fn(|_| 0.75 + 0.25 * u()),
+            ..Surroundings::default()
+        };
+        let state = VehicleState {
+            body,
+            rotors: command,
+        };
+        let (w, rates) = vehicle.rotor_speeds_and_rates(&state.rotors, &command);
+        let with_h = vehicle.loads(&body, &w, &rates, &surroundings, false);
+        let rest = without.loads(&body, &w, &rates, &surroundings, false);
+        let air = rotation_matrix(&body.attitude).transpose() * (body.velocity - surroundings.wind);
+        let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
+        for (i, (w_i, eta_i)) in w.iter().zip(&surroundings.health).enumerate() {
+            let hub = vehicle.hubs.column(i).into_owned();
+            let local = air + body.rates.cross(&hub);
+            let scale = -airframe.rotor_drag * eta_i * w_i;
+            let h_force = Vector3::new(local.x * scale, local.y * scale, 0.0);
+            force += h_force;
+            torque += hub.cross(&h_force);
+        }
+        assert_close(with_h.force_body - rest.force_body, force, 1e-14, "H-force");
+        assert_close(with_h.torque - rest.torque, torque, 1e-14, "H-force moment");
+    }
+}
