@@ -14,7 +14,7 @@
 #![warn(missing_docs)]
 #![deny(unsafe_code)]
 
-pub use hexacopter_core::{control, fmus, model, simulator};
+pub use hexacopter_core::{control, energy, fmus, model, simulator};
 
 /// The variable-table machinery, with the hexacopter's model identifier.
 pub mod variables {

@@ -39,6 +39,7 @@
 #![deny(unsafe_code)]
 
 pub mod control;
+pub mod energy;
 pub mod estimation;
 #[allow(unsafe_code)]
 pub mod fmi;
