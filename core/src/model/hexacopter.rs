@@ -11,7 +11,7 @@ use super::integrator::{for_each_substep, rk4_step};
 use super::params::{Airframe, ParamError, ParamWarning};
 use super::rigid_body::{derivative_with, Loads, RigidBodyState};
 use super::rotors::{Allocation, Wrench, HEXA_X, ROTOR_COUNT};
-use super::vehicle::{Surroundings, Vehicle, VehicleState};
+use super::vehicle::{differing_bits, Surroundings, Vehicle, VehicleState};
 
 /// Default largest internal RK4 step (s): 1 ms keeps the integration error of
 /// the paper's manoeuvres far below 1e-9 m (RK4's error scales with h^4) at
@@ -141,11 +141,7 @@ impl Hexacopter {
         // An importer that holds its inputs sets the same ones every step:
         // the same clamped command and surroundings, bit for bit, keep the
         // held loads computed from them.
-        let same_command = held
-            .iter()
-            .zip(&self.command)
-            .fold(0, |d, (a, b)| d | (a.to_bits() ^ b.to_bits()))
-            == 0;
+        let same_command = differing_bits(&held, &self.command) == 0;
         if !(same_command && surroundings.same_bits(&self.surroundings)) {
             self.surroundings = *surroundings;
             self.update_held_loads();

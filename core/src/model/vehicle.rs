@@ -93,6 +93,15 @@ pub struct Surroundings<T: Scalar = f64> {
     pub health: [T; ROTOR_COUNT],
 }
 
+/// The bits in which `a` and `b` differ, element by element, or-ed
+/// together: 0 exactly when they hold the same numbers bit for bit. Branch
+/// free, for the comparisons the step makes every time.
+pub(crate) fn differing_bits(a: &[f64], b: &[f64]) -> u64 {
+    a.iter()
+        .zip(b)
+        .fold(0, |d, (x, y)| d | (x.to_bits() ^ y.to_bits()))
+}
+
 impl Default for Surroundings {
     fn default() -> Self {
         Self {
@@ -122,15 +131,10 @@ impl Surroundings {
     /// differ, a NaN equals itself): whether anything computed from them can
     /// differ, which `==` on the values does not say.
     pub fn same_bits(&self, other: &Self) -> bool {
-        let differ = |a: &[f64], b: &[f64]| {
-            a.iter()
-                .zip(b)
-                .fold(0, |d, (x, y)| d | (x.to_bits() ^ y.to_bits()))
-        };
-        let wind = differ(self.wind.as_slice(), other.wind.as_slice());
-        let force = differ(self.force.as_slice(), other.force.as_slice());
-        let torque = differ(self.torque.as_slice(), other.torque.as_slice());
-        (wind | force | torque | differ(&self.health, &other.health)) == 0
+        let wind = differing_bits(self.wind.as_slice(), other.wind.as_slice());
+        let force = differing_bits(self.force.as_slice(), other.force.as_slice());
+        let torque = differing_bits(self.torque.as_slice(), other.torque.as_slice());
+        (wind | force | torque | differing_bits(&self.health, &other.health)) == 0
     }
 
     /// The same numbers in scalar `T`, with zero tangents.
