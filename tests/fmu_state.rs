@@ -504,9 +504,9 @@ fn every_defect_is_named() {
 
     // Versions 1 (before the vehicle's rotor states, surroundings and IMU),
     // 2 (before FMI 3.0's record of earlier calls), 3 (before the
-    // controller's tilt-compensation floor) and a version from the future
-    // are all refused by number.
-    for other in [1u32, 2, 3, 5] {
+    // controller's tilt-compensation floor), 4 (before the motors'
+    // electrics) and a version from the future are all refused by number.
+    for other in [1u32, 2, 3, 4, 6] {
         let mut version = blob.clone();
         version[8..12].copy_from_slice(&other.to_le_bytes());
         reseal(&mut version);

@@ -66,7 +66,7 @@ fn start_values_lie_within_their_ranges() {
 /// interface changes it, and then this line with it, deliberately.
 #[test]
 fn guid_is_pinned_to_the_interface() {
-    assert_eq!(guid::<Simulator>(), "{f9f440ff-c0bc-099e-d52f-6fb7a9d99f9d}");
+    assert_eq!(guid::<Simulator>(), "{37788434-7f55-d805-39e1-ba8a99c2976d}");
 }
 
 /// FMI 3.0 wants value references unique across all types: each table's

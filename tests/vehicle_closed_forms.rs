@@ -425,7 +425,7 @@ fn the_h_forces_are_each_rotors_summed() {
             body,
             rotors: command,
         };
-        let (w, rates) = vehicle.rotor_speeds_and_rates(&state.rotors, &command);
+        let (w, rates) = vehicle.rotor_speeds_and_rates(&state.rotors, &command, &surroundings);
         let with_h = vehicle.loads(&body, &w, &rates, &surroundings, false);
         let rest = without.loads(&body, &w, &rates, &surroundings, false);
         let air = rotation_matrix(&body.attitude).transpose() * (body.velocity - surroundings.wind);

@@ -172,7 +172,7 @@ def test_the_byte_format_is_the_documented_one(runner, model_description):
     r.run(r.start(), 100)
     blob = r.serialized()
     magic, version, payload, guid_len = struct.unpack_from("<8sIQI", blob)
-    assert (magic, version) == (MAGIC, 4)
+    assert (magic, version) == (MAGIC, 5)
     assert guid_len == len(model_description.guid)
     assert blob[HEADER:HEADER + guid_len].decode() == model_description.guid
     assert len(blob) == HEADER + guid_len + payload + 8

@@ -9,10 +9,12 @@
 //! which belong to the instance and never change. A snapshot taken from one
 //! instance may be set into another instance of the same FMU.
 //!
-//! # Byte format, version 4
+//! # Byte format, version 5
 //!
-//! Version 4 (the controller's tilt-compensation floor, taken once per
-//! change of its limits) replaced version 3 (the GPS, barometer and
+//! Version 5 (the motors' electrics: their parameters, the bus voltage and
+//! the rotor requests before the bus limits them) replaced version 4 (the
+//! controller's tilt-compensation floor, taken once per change of its
+//! limits), which replaced version 3 (the GPS, barometer and
 //! magnetometer; FMI 3.0's record of earlier calls, [`CallHistory`]), which
 //! replaced version 2 (the vehicle's rotor states, surroundings, IMU and sample
 //! clocks), which replaced version 1; it decodes none of their payloads, so an
@@ -21,7 +23,7 @@
 //! | offset | bytes | content |
 //! |---|---|---|
 //! | 0 | 8 | magic `b"HEXAFMU\0"` |
-//! | 8 | 4 | format version, u32 little-endian (4) |
+//! | 8 | 4 | format version, u32 little-endian (5) |
 //! | 12 | 8 | payload length P, u64 little-endian |
 //! | 20 | 4 | GUID length G, u32 little-endian |
 //! | 24 | G | the GUID of the FMU that saved it, UTF-8 |
@@ -48,7 +50,7 @@ use crate::variables::{Access, FmuModel};
 /// First bytes of every serialized FMU state.
 pub const MAGIC: [u8; 8] = *b"HEXAFMU\0";
 /// Version of the byte format written, and the only one read.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 /// Bytes before the GUID: magic, version, payload length, GUID length.
 pub const HEADER_LEN: usize = 24;
 /// Bytes of the trailing checksum.

@@ -5,6 +5,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use super::electrics::MotorDraw;
 use super::euler::EulerAngles;
 use super::ground::Ground;
 use super::integrator::{for_each_substep, rk4_step};
@@ -61,7 +62,10 @@ pub struct Hexacopter {
     /// Largest internal integration step (s).
     max_step: f64,
     state: VehicleState,
-    /// Rotor speed commands after clamping (rad/s).
+    /// Rotor speed commands after clamping to [0, motor_speed_max] (rad/s).
+    requested: [f64; ROTOR_COUNT],
+    /// The commands the rotors follow (rad/s): the requested ones, limited
+    /// with the electrics on to the speeds the bus voltage reaches.
     command: [f64; ROTOR_COUNT],
     surroundings: Surroundings,
     /// The loads while they do not depend on the state (no motor dynamics,
@@ -82,6 +86,7 @@ impl Hexacopter {
                 body: state,
                 rotors: [0.0; ROTOR_COUNT],
             },
+            requested: [0.0; ROTOR_COUNT],
             command: [0.0; ROTOR_COUNT],
             surroundings: Surroundings::default(),
             held_loads: Loads::default(),
@@ -138,12 +143,16 @@ impl Hexacopter {
     ) -> Result<(), RotorSpeedError> {
         let held = self.command;
         self.store_command(command)?;
+        let same_surroundings = surroundings.same_bits(&self.surroundings);
+        if !same_surroundings {
+            self.surroundings = *surroundings;
+            self.limit_command();
+        }
         // An importer that holds its inputs sets the same ones every step:
         // the same clamped command and surroundings, bit for bit, keep the
         // held loads computed from them.
         let same_command = differing_bits(&held, &self.command) == 0;
-        if !(same_command && surroundings.same_bits(&self.surroundings)) {
-            self.surroundings = *surroundings;
+        if !(same_command && same_surroundings) {
             self.update_held_loads();
         }
         self.rotors_follow_command();
@@ -163,8 +172,25 @@ impl Hexacopter {
             }
         }
         let limit = self.airframe.motor_speed_max;
-        self.command = command.map(|w| w.clamp(0.0, limit));
+        self.requested = command.map(|w| w.clamp(0.0, limit));
+        self.limit_command();
         Ok(())
+    }
+
+    /// The command from the requested speeds: with the electrics on, each
+    /// limited to the speed its motor reaches on the bus voltage.
+    #[inline]
+    fn limit_command(&mut self) {
+        let electrics = &self.vehicle.electrics;
+        if !electrics.is_on() {
+            self.command = self.requested;
+            return;
+        }
+        let bus = self.surroundings.bus_voltage;
+        for i in 0..ROTOR_COUNT {
+            let (drag, _) = self.vehicle.rotor_load(i, &self.surroundings);
+            self.command[i] = self.requested[i].min(electrics.reachable_speed(bus, drag));
+        }
     }
 
     /// Without motor dynamics the rotors are at the command.
@@ -184,6 +210,7 @@ impl Hexacopter {
             return false;
         }
         self.surroundings = *surroundings;
+        self.limit_command();
         self.update_held_loads();
         true
     }
@@ -205,7 +232,9 @@ impl Hexacopter {
 
     /// The loads at state `s` under the current command and surroundings.
     fn loads_at(&self, s: &VehicleState) -> Loads {
-        let (w, w_rate) = self.vehicle.rotor_speeds_and_rates(&s.rotors, &self.command);
+        let (w, w_rate) = self
+            .vehicle
+            .rotor_speeds_and_rates(&s.rotors, &self.command, &self.surroundings);
         self.vehicle
             .loads(&s.body, &w, &w_rate, &self.surroundings, false)
     }
@@ -365,9 +394,94 @@ impl Hexacopter {
         }
     }
 
-    /// Rotor speed commands after clamping (rad/s).
+    /// Rotor speed commands the rotors follow (rad/s): clamped to [0,
+    /// motor_speed_max] and, with the electrics on, to the speeds the bus
+    /// reaches.
     pub fn rotor_commands(&self) -> &[f64; ROTOR_COUNT] {
         &self.command
+    }
+
+    /// Rotor speed commands after clamping to [0, motor_speed_max] (rad/s),
+    /// before the bus limits them.
+    pub fn requested_rotor_speeds(&self) -> &[f64; ROTOR_COUNT] {
+        &self.requested
+    }
+
+    /// What each motor draws now (A, V): zeros with an ideal supply. The
+    /// shaft torque takes the rotor's rate at the current state, the lag's
+    /// (bounded by the bus) with motor dynamics, 0 without.
+    pub fn motor_draws(&self) -> [MotorDraw; ROTOR_COUNT] {
+        let electrics = &self.vehicle.electrics;
+        if !electrics.is_on() {
+            return [MotorDraw::default(); ROTOR_COUNT];
+        }
+        let (w, rates) =
+            self.vehicle
+                .rotor_speeds_and_rates(&self.state.rotors, &self.command, &self.surroundings);
+        std::array::from_fn(|i| {
+            let (drag, inertia) = self.vehicle.rotor_load(i, &self.surroundings);
+            electrics.draw(w[i], rates[i], drag, inertia)
+        })
+    }
+
+    /// The power the bus delivers to the ESCs (W); 0 with an ideal supply.
+    pub fn electrical_power(&self) -> f64 {
+        if !self.vehicle.electrics.is_on() {
+            return 0.0;
+        }
+        self.vehicle
+            .electrics
+            .bus_power(self.motor_draws().iter().map(MotorDraw::power))
+    }
+
+    /// The current the bus delivers (A): the ESCs' power over the bus
+    /// voltage; 0 with an ideal supply or a dead bus.
+    pub fn bus_current(&self) -> f64 {
+        let bus = self.surroundings.bus_voltage;
+        if bus > 0.0 {
+            self.electrical_power() / bus
+        } else {
+            0.0
+        }
+    }
+
+    /// Whether the bus voltage limits some rotor now: its command held below
+    /// the requested speed, or (with motor dynamics) its acceleration below
+    /// the lag's. Never with an ideal supply.
+    pub fn is_voltage_limited(&self) -> bool {
+        if !self.vehicle.electrics.is_on() {
+            return false;
+        }
+        if differing_bits(&self.command, &self.requested) != 0 {
+            return true;
+        }
+        if !self.vehicle.has_motor_dynamics() {
+            return false;
+        }
+        let rotors = &self.state.rotors;
+        let lag = self.vehicle.lag_rates(rotors, &self.command);
+        let (_, rates) = self
+            .vehicle
+            .rotor_speeds_and_rates(rotors, &self.command, &self.surroundings);
+        lag.iter().zip(&rates).any(|(lag, rate)| rate < lag)
+    }
+
+    /// The thrust the rotors can give now (N): each at its top speed, the
+    /// smaller of motor_speed_max and what the bus voltage reaches, times its
+    /// health, `sum_i eta_i C_T w_top,i^2`.
+    pub fn thrust_available(&self) -> f64 {
+        let electrics = &self.vehicle.electrics;
+        let (max, bus) = (self.airframe.motor_speed_max, self.surroundings.bus_voltage);
+        (0..ROTOR_COUNT)
+            .map(|i| {
+                let top = if electrics.is_on() {
+                    max.min(electrics.reachable_speed(bus, self.vehicle.rotor_load(i, &self.surroundings).0))
+                } else {
+                    max
+                };
+                self.surroundings.health[i] * self.airframe.c_t * top * top
+            })
+            .sum()
     }
 
     /// Thrust and torques of the rotors at their current speeds and health,

@@ -27,6 +27,10 @@
 //!   before `u` (an FMU input at a clamp limit has a zero derivative outward).
 //! - The motor lag's time constant switches where the command equals the
 //!   speed; there the derivative is the one of the side taken (`tau_down`).
+//! - With the motors' electrics on, the bus voltage is a constant, and so is
+//!   the command where the bus limits it (its dependence on the health
+//!   through the reachable speed is left out); the bound on the rotors'
+//!   acceleration is differentiated like the lag, on the side taken.
 //! - Constants have zero tangents: no derivatives with respect to parameters.
 
 use nalgebra::{convert, Quaternion, RealField, SMatrix, SVector, Vector3};
@@ -235,9 +239,11 @@ pub fn directional_derivative(
         force: part(ROTOR_COUNT + 3),
         torque: part(ROTOR_COUNT + 6),
         health: std::array::from_fn(|i| u[ROTOR_COUNT + 9 + i]),
+        // Not a linearized input: a constant here.
+        bus_voltage: Dual64::from(plant.surroundings().bus_voltage),
     };
     let derivatives = tangents(&vehicle.derivative(&x, &command, &surroundings, true).to_array());
-    let (w, _) = vehicle.rotor_speeds_and_rates(&x.rotors, &command);
+    let (w, _) = vehicle.rotor_speeds_and_rates(&x.rotors, &command, &surroundings);
     let (thrust, torque) = vehicle.rotor_wrench(&w, &surroundings.health);
     let e = EulerAngles::from_quaternion(&x.body.attitude);
     let outputs = tangents(&[e.roll, e.pitch, e.yaw, thrust, torque.x, torque.y, torque.z]);

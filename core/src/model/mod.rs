@@ -1,6 +1,7 @@
 //! Flight dynamics of the hexacopter (paper sections 2-3): no controller, no FMI.
 
 pub mod barometer;
+pub mod electrics;
 pub mod euler;
 pub mod gps;
 pub mod ground;
@@ -16,6 +17,7 @@ pub mod rotors;
 pub mod vehicle;
 
 pub use barometer::{Barometer, BarometerParams};
+pub use electrics::{MotorDraw, MotorElectrics};
 pub use euler::EulerAngles;
 pub use gps::{Gps, GpsParams, GpsReading};
 pub use ground::Ground;

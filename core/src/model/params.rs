@@ -4,6 +4,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use super::electrics::MotorElectrics;
+
 /// rad/s per rpm: the paper's coefficients are per rpm^2, ours per (rad/s)^2.
 const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
 
@@ -41,6 +43,9 @@ pub struct Airframe {
     /// Rotor drag (H-force) coefficient k_d (N s/(m rad) = kg/rad): each rotor
     /// feels -k_d w_i times the in-plane air velocity at its hub. 0: none.
     pub rotor_drag: f64,
+    /// The motors' electrics and their ESCs (see [`super::electrics`]);
+    /// the default is an ideal supply.
+    pub motor_electrics: MotorElectrics,
 }
 
 /// Time constants of the motors' first-order lag (s).
@@ -75,6 +80,7 @@ impl Airframe {
             motor_time_constant: MotorLag::default(),
             body_drag: [0.0; 3],
             rotor_drag: 0.0,
+            motor_electrics: MotorElectrics::default(),
         }
     }
 
@@ -151,6 +157,7 @@ impl Airframe {
         for (name, value) in &named[10..] {
             non_negative(name, *value)?;
         }
+        self.motor_electrics.validate()?;
         if self.motor_inertia_fraction > 1.0 {
             return Err(AboveLimit {
                 name: "J_r_motor_fraction",

@@ -31,6 +31,7 @@
 use nalgebra::{convert, RealField, SMatrix, Scalar, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::electrics::{MotorElectrics, DEFAULT_BUS_VOLTAGE};
 use super::integrator::OdeState;
 use super::params::{Airframe, MotorLag};
 use super::rigid_body::{self, rotation_matrix, Loads, MassProperties, RigidBodyState};
@@ -91,6 +92,9 @@ pub struct Surroundings<T: Scalar = f64> {
     /// propeller's share of its inertia (1: intact, 0: propeller lost, the
     /// motor still turning).
     pub health: [T; ROTOR_COUNT],
+    /// Voltage of the bus that feeds the ESCs (V), >= 0. Acts only with the
+    /// motors' electrics on.
+    pub bus_voltage: T,
 }
 
 /// The bits in which `a` and `b` differ, element by element, or-ed
@@ -109,6 +113,7 @@ impl Default for Surroundings {
             force: Vector3::zeros(),
             torque: Vector3::zeros(),
             health: [1.0; ROTOR_COUNT],
+            bus_voltage: DEFAULT_BUS_VOLTAGE,
         }
     }
 }
@@ -134,7 +139,9 @@ impl Surroundings {
         let wind = differing_bits(self.wind.as_slice(), other.wind.as_slice());
         let force = differing_bits(self.force.as_slice(), other.force.as_slice());
         let torque = differing_bits(self.torque.as_slice(), other.torque.as_slice());
-        (wind | force | torque | differing_bits(&self.health, &other.health)) == 0
+        let health = differing_bits(&self.health, &other.health);
+        let bus = self.bus_voltage.to_bits() ^ other.bus_voltage.to_bits();
+        (wind | force | torque | health | bus) == 0
     }
 
     /// The same numbers in scalar `T`, with zero tangents.
@@ -144,6 +151,7 @@ impl Surroundings {
             force: self.force.map(convert),
             torque: self.torque.map(convert),
             health: self.health.map(convert),
+            bus_voltage: convert(self.bus_voltage),
         }
     }
 }
@@ -169,6 +177,11 @@ pub struct Vehicle {
     pub body_drag: Vector3<f64>,
     /// Rotor drag coefficient k_d (kg/rad).
     pub rotor_drag: f64,
+    /// Rotor drag-torque coefficient C_tau of eq. (20), N m/(rad/s)^2: the
+    /// motors' load.
+    pub c_tau: f64,
+    /// The motors' electrics.
+    pub electrics: MotorElectrics,
 }
 
 impl Vehicle {
@@ -193,6 +206,8 @@ impl Vehicle {
             lag: airframe.motor_time_constant,
             body_drag: Vector3::from(airframe.body_drag),
             rotor_drag: airframe.rotor_drag,
+            c_tau: airframe.c_tau,
+            electrics: airframe.motor_electrics,
         }
     }
 
@@ -219,24 +234,61 @@ impl Vehicle {
     }
 
     /// The rotor speeds that act and their rates: with motor dynamics the
-    /// states and the lag; without, the commands and zero.
+    /// states and the lag, each rate bounded by what the bus can drive when
+    /// the electrics are on; without, the commands and zero.
     pub fn rotor_speeds_and_rates<T: RealField + Copy>(
         &self,
         rotors: &[T; ROTOR_COUNT],
         command: &[T; ROTOR_COUNT],
+        surroundings: &Surroundings<T>,
     ) -> ([T; ROTOR_COUNT], [T; ROTOR_COUNT]) {
         if !self.has_motor_dynamics() {
             return (*command, [T::zero(); ROTOR_COUNT]);
         }
+        let mut rates = self.lag_rates(rotors, command);
+        if self.electrics.is_on() {
+            for (i, rate) in rates.iter_mut().enumerate() {
+                let (drag, inertia) = self.rotor_load(i, surroundings);
+                if let Some(limit) =
+                    self.electrics
+                        .rate_limit(rotors[i], surroundings.bus_voltage, drag, inertia)
+                {
+                    if limit < *rate {
+                        *rate = limit;
+                    }
+                }
+            }
+        }
+        (*rotors, rates)
+    }
+
+    /// The motor lag's rates `(c_i - w_i) / tau` (rad/s^2), with motor dynamics.
+    pub fn lag_rates<T: RealField + Copy>(
+        &self,
+        rotors: &[T; ROTOR_COUNT],
+        command: &[T; ROTOR_COUNT],
+    ) -> [T; ROTOR_COUNT] {
         // Times the inverse time constants: they do not depend on the state,
         // so the two divisions are off the path from one RK4 stage to the
         // next, where six were.
         let (up, down): (T, T) = (convert(1.0 / self.lag.up), convert(1.0 / self.lag.down));
-        let rates = std::array::from_fn(|i| {
+        std::array::from_fn(|i| {
             let (c, w) = (command[i], rotors[i]);
             (c - w) * if c > w { up } else { down }
-        });
-        (*rotors, rates)
+        })
+    }
+
+    /// What motor `i + 1` turns in `surroundings`: its rotor's drag-torque
+    /// coefficient `eta_i C_tau` (N m/(rad/s)^2) and inertia `J_i = J_r - (1
+    /// - eta_i) J_p` (kg m^2).
+    pub fn rotor_load<T: RealField + Copy>(&self, i: usize, surroundings: &Surroundings<T>) -> (T, T) {
+        let eta = surroundings.health[i];
+        let (c_tau, j_r, j_p): (T, T, T) = (
+            convert(self.c_tau),
+            convert(self.rotor_inertia),
+            convert(self.propeller_inertia),
+        );
+        (eta * c_tau, j_r - (T::one() - eta) * j_p)
     }
 
     /// Thrust (N) and torques (N m) of the rotors at speeds `w` (rad/s) with
@@ -406,7 +458,7 @@ impl Vehicle {
         surroundings: &Surroundings<T>,
         all_terms: bool,
     ) -> VehicleState<T> {
-        let (w, w_rate) = self.rotor_speeds_and_rates(&s.rotors, command);
+        let (w, w_rate) = self.rotor_speeds_and_rates(&s.rotors, command, surroundings);
         let loads = self.loads(&s.body, &w, &w_rate, surroundings, all_terms);
         VehicleState {
             body: rigid_body::derivative(&self.body.cast(), &loads, &s.body),

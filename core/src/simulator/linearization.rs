@@ -26,7 +26,8 @@ pub struct Tangents {
 impl Simulator {
     /// The tangents along a seed `d_states` of the 19 states and `d_inputs`
     /// of the 21 linearized inputs. The rotor commands act only in mode 0 and
-    /// only where the clamp to [0, motor_speed_max] is not active; while the
+    /// only where the clamp to [0, motor_speed_max] and the bus voltage's
+    /// limit are not active; while the
     /// ground holds the vehicle the rigid-body derivatives are zero and so
     /// are their tangents.
     pub fn directional_derivative(
@@ -37,10 +38,13 @@ impl Simulator {
         self.apply_inputs();
         let limit = self.params.airframe.motor_speed_max;
         let commanded = !self.is_controlled();
+        let (command, requested) = (self.plant.rotor_commands(), self.plant.requested_rotor_speeds());
         let mut d_u = *d_inputs;
         for (i, d) in d_u.iter_mut().take(ROTOR_COUNT).enumerate() {
             let w = self.inputs.motor_speeds[i];
-            if !(commanded && w > 0.0 && w < limit) {
+            // Held at the speed the bus reaches, the command does not move with the input.
+            let bus_limited = command[i] < requested[i];
+            if !(commanded && w > 0.0 && w < limit) || bus_limited {
                 *d = 0.0;
             }
         }

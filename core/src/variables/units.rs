@@ -181,4 +181,29 @@ pub const UNITS: &[UnitDef] = &[
         base: Some([1, 0, -2, -1, 0, 0, 0, 0]),
         display: &[("uT", 1e6)],
     },
+    UnitDef {
+        name: "A",
+        base: Some([0, 0, 0, 1, 0, 0, 0, 0]),
+        display: &[],
+    },
+    UnitDef {
+        name: "V",
+        base: Some([1, 2, -3, -1, 0, 0, 0, 0]),
+        display: &[],
+    },
+    UnitDef {
+        name: "W",
+        base: Some([1, 2, -3, 0, 0, 0, 0, 0]),
+        display: &[],
+    },
+    UnitDef {
+        name: "Ohm",
+        base: Some([1, 2, -3, -2, 0, 0, 0, 0]),
+        display: &[("mOhm", 1e3)],
+    },
+    UnitDef {
+        name: "rad/(s.V)",
+        base: Some([-1, -2, 2, 1, 0, 0, 0, 1]),
+        display: &[("rpm/V", RPM_PER_RAD_S)],
+    },
 ];

@@ -175,6 +175,21 @@ impl SerializableModel for Simulator {
         if let Some(w) = plant.rotor_speeds().iter().copied().find(|w| !w.is_finite()) {
             return Err(format!("rotor speed {w} is not finite"));
         }
+        let bus = plant.surroundings().bus_voltage;
+        if !(bus.is_finite() && bus >= 0.0) {
+            return Err(format!("bus voltage {bus} V is not finite and >= 0"));
+        }
+        let limit = plant.airframe().motor_speed_max;
+        if let Some(w) = plant
+            .requested_rotor_speeds()
+            .iter()
+            .copied()
+            .find(|w| !(*w >= 0.0 && *w <= limit))
+        {
+            return Err(format!(
+                "requested rotor speed {w} is not in [0, motor_speed_max = {limit}]"
+            ));
+        }
         if let Some(w) = self
             .control()
             .rotor_speeds

@@ -383,6 +383,66 @@ fn motor_states() -> Vec<V> {
 
 /// The Model Exchange event indicator as a variable, which FMI 3.0's
 /// `ModelStructure` refers to (FMI 2.0 only counts it).
+/// The motors' electrics, all 0 with an ideal supply (`motor_kv = 0`).
+fn electrics_outputs() -> Vec<V> {
+    macro_rules! current {
+        ($k:literal) => {
+            V::output(
+                concat!("motor_current[", $k, "]"),
+                129 + $k,
+                "A",
+                concat!(
+                    "Current of motor ",
+                    $k,
+                    ": its shaft torque (drag torque and the rotor's acceleration) times K_v, plus the no-load \
+                     current; 0 with an ideal supply"
+                ),
+                |s| s.plant().motor_draws()[$k - 1].current,
+            )
+        };
+    }
+    let mut v = vec![
+        current!(1),
+        current!(2),
+        current!(3),
+        current!(4),
+        current!(5),
+        current!(6),
+    ];
+    v.extend([
+        V::output(
+            "bus_current",
+            136,
+            "A",
+            "Current the bus delivers to the ESCs: electrical_power / bus_voltage; 0 with an ideal supply",
+            |s| s.plant().bus_current(),
+        ),
+        V::output(
+            "electrical_power",
+            137,
+            "W",
+            "Power the bus delivers to the ESCs: the motors' V I over esc_efficiency; 0 with an ideal supply",
+            |s| s.plant().electrical_power(),
+        ),
+        V::output(
+            "motor_voltage_limited",
+            138,
+            "1",
+            "1 while the bus voltage limits some rotor (its speed or its acceleration below what is asked), else 0",
+            |s| f64::from(u8::from(s.plant().is_voltage_limited())),
+        ),
+        V::output(
+            "thrust_available",
+            139,
+            "N",
+            "Thrust of every rotor at its top speed (motor_speed_max, or less where the bus voltage cannot reach \
+             it), times its health",
+            |s| s.plant().thrust_available(),
+        ),
+    ]);
+    v
+}
+
 fn event_indicators() -> Vec<V> {
     vec![V::local(
         "ground_event_indicator",
@@ -578,6 +638,17 @@ fn surroundings() -> Vec<V> {
     ]);
     v.push(
         V::input(
+            "bus_voltage",
+            128,
+            "V",
+            "Voltage of the bus that feeds the ESCs (a battery's terminal voltage); acts only with motor_kv > 0",
+            |s| s.surroundings.bus_voltage,
+            |s, x| s.surroundings.bus_voltage = x,
+        )
+        .at_least(0.0),
+    );
+    v.push(
+        V::input(
             "gps_available",
             127,
             "1",
@@ -659,6 +730,40 @@ fn airframe_parameters() -> Vec<V> {
             airframe.rotor_drag
         )
         .at_least(0.0),
+        param!(
+            "motor_kv",
+            259,
+            "rad/(s.V)",
+            "Motor speed constant K_v (torque constant 1/K_v); 0: an ideal supply, no motor electrics",
+            airframe.motor_electrics.kv
+        )
+        .at_least(0.0)
+        .display("rpm/V"),
+        param!(
+            "motor_resistance",
+            260,
+            "Ohm",
+            "Motor winding resistance R (with the ESC's on-resistance)",
+            airframe.motor_electrics.resistance
+        )
+        .at_least(0.0)
+        .display("mOhm"),
+        param!(
+            "motor_no_load_current",
+            261,
+            "A",
+            "Motor no-load current I_0",
+            airframe.motor_electrics.no_load_current
+        )
+        .at_least(0.0),
+        param!(
+            "esc_efficiency",
+            262,
+            "1",
+            "ESC efficiency: the bus delivers the motors' power over it",
+            airframe.motor_electrics.esc_efficiency
+        )
+        .range(1e-3, 1.0),
     ]
 }
 
@@ -1003,6 +1108,23 @@ const ROTOR_HEALTH: [&str; ROTOR_COUNT] = [
     "rotor_health[6]",
 ];
 
+/// The inputs the electrics outputs depend on directly.
+const ELECTRICS_INPUTS: [&str; 2 * ROTOR_COUNT + 1] = [
+    "motor_speed_cmd[1]",
+    "motor_speed_cmd[2]",
+    "motor_speed_cmd[3]",
+    "motor_speed_cmd[4]",
+    "motor_speed_cmd[5]",
+    "motor_speed_cmd[6]",
+    "rotor_health[1]",
+    "rotor_health[2]",
+    "rotor_health[3]",
+    "rotor_health[4]",
+    "rotor_health[5]",
+    "rotor_health[6]",
+    "bus_voltage",
+];
+
 /// The inputs each output depends on directly (at the same instant, not
 /// through a state). In mode 0 without motor dynamics the rotors run at their
 /// command at once, so the wrench and the applied speeds follow the commands
@@ -1019,6 +1141,12 @@ fn feedthrough_of(name: &str) -> Vec<&'static str> {
         "y_error" => vec!["y_ref"],
         "z_error" => vec!["z_ref"],
         "airspeed" => vec!["wind_x", "wind_y", "wind_z"],
+        // The rotors' speeds (without lag) and rates follow the commands,
+        // their loads the health, the bus current the bus voltage.
+        "bus_current" | "electrical_power" | "motor_voltage_limited" | "thrust_available" => {
+            ELECTRICS_INPUTS.to_vec()
+        }
+        _ if name.starts_with("motor_current[") => ELECTRICS_INPUTS.to_vec(),
         _ => ROTOR_COMMANDS
             .iter()
             .position(|c| name.strip_prefix("motor_speed") == c.strip_prefix("motor_speed_cmd"))
@@ -1090,6 +1218,7 @@ impl FmuModel for Simulator {
             outputs(),
             state_derivatives(),
             motor_states(),
+            electrics_outputs(),
             event_indicators(),
             inputs(),
             allocation_parameters(),
