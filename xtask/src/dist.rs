@@ -5,7 +5,7 @@
 //! ```text
 //! target/dist/
 //!   Hexacopter.fmu  HexacopterController.fmu  Wind.fmu
-//!   HexacopterEstimator.fmu                                FMI 2.0
+//!   HexacopterEstimator.fmu  Battery.fmu                   FMI 2.0
 //!   fmi3/Hexacopter.fmu  ...                               FMI 3.0
 //!   systems/closed_loop.ssp  ...                           the systems, of these FMUs
 //!   README.md  docs/

@@ -1,10 +1,12 @@
 //! Each FMU's `documentation/index.html` and the generated tables of its page
-//! in `docs/` (`interface.md` for the hexacopter, `controller.md`, `wind.md`).
+//! in `docs/` (`interface.md` for the hexacopter, `controller.md`, `wind.md`,
+//! `estimator.md`, `battery.md`).
 //! All are made by the same functions from the model description the binary
 //! ships and from the capability list its flags are built from
 //! (`FmuInfo::capabilities`), so none can say something the FMU does not
 //! declare. The tests below fail when a page of `docs/` is behind the code.
 
+use hexacopter_core::fmus::battery::BatteryPack;
 use hexacopter_core::fmus::controller::Controller;
 use hexacopter_core::fmus::estimator::Estimator;
 use hexacopter_core::fmus::wind::WindField;
@@ -480,7 +482,7 @@ pub struct Page {
 
 /// Every page of `docs/` with generated tables: one per FMU.
 #[cfg(test)]
-pub const PAGES: [Page; 4] = [
+pub const PAGES: [Page; 5] = [
     Page {
         path: "docs/interface.md",
         blocks: markdown_blocks::<Simulator>,
@@ -496,6 +498,10 @@ pub const PAGES: [Page; 4] = [
     Page {
         path: "docs/estimator.md",
         blocks: markdown_blocks::<Estimator>,
+    },
+    Page {
+        path: "docs/battery.md",
+        blocks: markdown_blocks::<BatteryPack>,
     },
 ];
 
@@ -713,6 +719,23 @@ pub fn estimator_html() -> String {
     )
 }
 
+/// The battery FMU's page.
+pub fn battery_html() -> String {
+    co_simulation_html::<BatteryPack>(
+        "<p>A battery pack as a Thevenin equivalent circuit, for the Hexacopter FMU's electrical bus: cells \
+         in series, each an open-circuit voltage E(s) of the state of charge s (the table \
+         open_circuit_voltage_cell[1..11] at s = 0, 0.1, ..., 1, linear between its points), behind the \
+         pack's series resistance and one RC pair. Its input is the current drawn (A, positive discharging), \
+         held over each step; its outputs the terminal voltage cells E(s) - current series_resistance - \
+         rc_voltage (which depends directly on the current input), the state of charge (ds/dt = -current / \
+         (3600 capacity)), the energy delivered (the integral of voltage times current), the open-circuit \
+         voltage, the RC pair's voltage and the cut-off flag, which turns 1 once the terminal voltage per \
+         cell falls below cutoff_voltage and stays 1. Each step is integrated exactly for its held current. \
+         Temperature is left out. The preset is the Yuneec Typhoon H's 4S 5400 mAh LiPo with the cell curve \
+         and resistances of Chen and Rincon-Mora (2006), scaled. See the project's docs/battery.md.</p>",
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -825,6 +848,7 @@ mod tests {
         page_lists_every_variable::<Controller>(&PAGES[1]);
         page_lists_every_variable::<WindField>(&PAGES[2]);
         page_lists_every_variable::<Estimator>(&PAGES[3]);
+        page_lists_every_variable::<BatteryPack>(&PAGES[4]);
     }
 
     /// What the pages say of the variables shared with the hexacopter: the
@@ -856,6 +880,9 @@ mod tests {
         // The estimator's: time, the state it estimates, the sensors it
         // reads, and the IMU's, gravity's and the field's parameters.
         assert_eq!(check::<Estimator>(&plant), 1 + 16 + 19 + 11);
+        // The battery's: time alone (its current is wired to the plant's
+        // bus current, which has another name).
+        assert_eq!(check::<BatteryPack>(&plant), 1);
     }
 
     /// The dependency table lists every output once.
@@ -885,6 +912,7 @@ mod tests {
             outputs::<Controller>(),
             outputs::<WindField>(),
             outputs::<Estimator>(),
+            outputs::<BatteryPack>(),
         ] {
             assert_eq!(listed, declared);
         }

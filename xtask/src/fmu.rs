@@ -8,6 +8,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use hexacopter_core::fmus::battery::BatteryPack;
 use hexacopter_core::fmus::controller::Controller;
 use hexacopter_core::fmus::estimator::Estimator;
 use hexacopter_core::fmus::wind::WindField;
@@ -33,8 +34,8 @@ pub struct FmuCrate {
 }
 
 /// The FMU crates, built together: the hexacopter, the controller, the
-/// wind, the estimator.
-pub const CRATES: [FmuCrate; 4] = [
+/// wind, the estimator, the battery.
+pub const CRATES: [FmuCrate; 5] = [
     FmuCrate {
         package: "hexacopter",
         lib_name: "hexacopter",
@@ -51,16 +52,20 @@ pub const CRATES: [FmuCrate; 4] = [
         package: "hexacopter-estimator-fmu",
         lib_name: "HexacopterEstimator",
     },
+    FmuCrate {
+        package: "battery-fmu",
+        lib_name: "Battery",
+    },
 ];
 
-/// Builds the four FMUs into `target/fmu/` and returns the hexacopter's path.
+/// Builds the five FMUs into `target/fmu/` and returns the hexacopter's path.
 pub fn build() -> Result<PathBuf, String> {
     build_all().map(|paths| paths[0].clone())
 }
 
 /// Builds every FMU of the workspace for this machine: `Hexacopter.fmu`,
-/// `HexacopterController.fmu`, `Wind.fmu`, `HexacopterEstimator.fmu` in that order, as FMI 2.0, then the
-/// same as FMI 3.0.
+/// `HexacopterController.fmu`, `Wind.fmu`, `HexacopterEstimator.fmu`, `Battery.fmu` in that order, as
+/// FMI 2.0, then the same as FMI 3.0.
 pub fn build_all() -> Result<Vec<PathBuf>, String> {
     let mut build = cargo();
     build.args(["build", "--release", "--lib"]);
@@ -109,7 +114,7 @@ pub fn fmi3_dir(fmu_dir: &Path) -> PathBuf {
 /// library's crate name.
 pub type Library<'a> = dyn Fn(&Platform, &str) -> Result<Vec<u8>, String> + 'a;
 
-/// Writes the four FMUs into `out_dir` (FMI 2.0) and its `fmi3/` (FMI 3.0),
+/// Writes the five FMUs into `out_dir` (FMI 2.0) and its `fmi3/` (FMI 3.0),
 /// each with a binary for every platform of `platforms`, and the hexacopter's
 /// model description beside them; returns the archives' paths, the FMI 2.0
 /// ones first, the hexacopter's first of each.
@@ -151,6 +156,13 @@ pub fn package_all(
             out_dir,
             &CRATES[3],
             &documentation::estimator_html(),
+            platforms,
+            library,
+        )?,
+        package::<BatteryPack>(
+            out_dir,
+            &CRATES[4],
+            &documentation::battery_html(),
             platforms,
             library,
         )?,

@@ -1,5 +1,5 @@
 //! Project automation, run as `cargo xtask <command>`:
-//! - `fmu`: build and package the four FMUs into `target/fmu/` (FMI 2.0)
+//! - `fmu`: build and package the five FMUs into `target/fmu/` (FMI 2.0)
 //!   and `target/fmu/fmi3/` (FMI 3.0), and the coupled systems into `systems/`
 //! - `dist`: the same FMUs with binaries for every platform (linux64, win64,
 //!   aarch64 Linux, both macOS), the systems, the docs and SHA256SUMS in

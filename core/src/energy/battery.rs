@@ -69,6 +69,13 @@ impl std::fmt::Display for CurrentError {
 impl BatteryParams {
     /// The first parameter that is out of range, named, with why.
     pub fn validate(&self) -> Result<(), String> {
+        self.validate_naming_the_table("open_circuit_voltage")
+    }
+
+    /// [`Self::validate`], naming the open-circuit voltage table's points
+    /// `table[1]` .. `table[11]` (the Battery FMU's parameters have another
+    /// name than this struct's field).
+    pub fn validate_naming_the_table(&self, table: &str) -> Result<(), String> {
         if self.cells == 0 {
             return Err("cells = 0: a pack has at least one cell".into());
         }
@@ -88,11 +95,11 @@ impl BatteryParams {
         };
         positive("capacity", self.capacity, "Ah")?;
         for (k, &e) in self.open_circuit_voltage.iter().enumerate() {
-            positive(&format!("open_circuit_voltage[{}]", k + 1), e, "V")?;
+            positive(&format!("{table}[{}]", k + 1), e, "V")?;
             if k > 0 && e <= self.open_circuit_voltage[k - 1] {
                 return Err(format!(
-                    "open_circuit_voltage[{}] = {e} V is not above open_circuit_voltage[{k}] = {} V: the table \
-                     must rise with the state of charge",
+                    "{table}[{}] = {e} V is not above {table}[{k}] = {} V: the table must rise with the state of \
+                     charge",
                     k + 1,
                     self.open_circuit_voltage[k - 1]
                 ));

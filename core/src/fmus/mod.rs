@@ -1,8 +1,9 @@
 //! The FMUs of the workspace, one folder each: its model, its variable table
 //! and what it says of itself. Each FMU's shared library (the workspace root
-//! for the hexacopter, `fmus/controller`, `fmus/estimator`, `fmus/wind`) exports the shared FMI
-//! boundary for its model with [`crate::export_fmi2!`].
+//! for the hexacopter, `fmus/battery`, `fmus/controller`, `fmus/estimator`, `fmus/wind`) exports
+//! the shared FMI boundary for its model with [`crate::export_fmi2!`].
 
+pub mod battery;
 pub mod controller;
 pub mod estimator;
 pub mod hexacopter;
@@ -147,7 +148,9 @@ pub const SAMPLED_CO_SIMULATION: &[Capability] = &[
 
 #[cfg(test)]
 mod tests {
+    use super::battery::BatteryPack;
     use super::controller::Controller;
+    use super::estimator::Estimator;
     use super::wind::WindField;
     use crate::simulator::Simulator;
     use crate::variables::{declared, model_description, FmuModel, Interfaces};
@@ -248,6 +251,8 @@ mod tests {
         elements_declare_exactly_the_listed_flags::<Simulator>();
         elements_declare_exactly_the_listed_flags::<Controller>();
         elements_declare_exactly_the_listed_flags::<WindField>();
+        elements_declare_exactly_the_listed_flags::<Estimator>();
+        elements_declare_exactly_the_listed_flags::<BatteryPack>();
     }
 
     /// What the FMI 3.0 binary offers, as the lists say it.

@@ -8,7 +8,8 @@ pub struct UnitDef {
     pub name: &'static str,
     /// Exponents of kg, m, s, A, K, mol, cd, rad; None for a unit whose
     /// exponents are not integers (the noise densities, per sqrt(Hz)), which
-    /// FMI's BaseUnit cannot express.
+    /// FMI's BaseUnit cannot express, and for one that is a multiple of its
+    /// SI unit (Ah, 3600 A s), whose factor this table does not carry.
     pub base: Option<[i32; 8]>,
     /// Display units: (name, factor).
     pub display: &'static [(&'static str, f64)],
@@ -180,5 +181,35 @@ pub const UNITS: &[UnitDef] = &[
         name: "T",
         base: Some([1, 0, -2, -1, 0, 0, 0, 0]),
         display: &[("uT", 1e6)],
+    },
+    UnitDef {
+        name: "V",
+        base: Some([1, 2, -3, -1, 0, 0, 0, 0]),
+        display: &[],
+    },
+    UnitDef {
+        name: "A",
+        base: Some([0, 0, 0, 1, 0, 0, 0, 0]),
+        display: &[],
+    },
+    UnitDef {
+        name: "ohm",
+        base: Some([1, 2, -3, -2, 0, 0, 0, 0]),
+        display: &[],
+    },
+    UnitDef {
+        name: "F",
+        base: Some([-1, -2, 4, 2, 0, 0, 0, 0]),
+        display: &[],
+    },
+    UnitDef {
+        name: "J",
+        base: Some([1, 2, -2, 0, 0, 0, 0, 0]),
+        display: &[("Wh", 1.0 / 3600.0)],
+    },
+    UnitDef {
+        name: "Ah",
+        base: None,
+        display: &[],
     },
 ];

@@ -1,0 +1,264 @@
+//! The battery FMU: the pack of [`crate::energy::battery`] (cells in series,
+//! an open-circuit voltage table per cell, a series resistance, one RC pair)
+//! as a Co-Simulation FMU of its own. Its input is the current drawn from it
+//! (A, positive discharging: the plant's bus current), its outputs the
+//! terminal voltage, the state of charge, the energy drawn and the cut-off
+//! flag.
+//!
+//! A step holds the current the importer set over its length and integrates
+//! the pack exactly for it ([`Battery::step`]), so any communication step
+//! gives the same state at the same time, but for round-off. The terminal
+//! voltage is `n E(s) - I R_0 - v` with the current input `I` of the
+//! communication point: it feeds through from the input, as the series
+//! resistance makes it.
+//!
+//! The cut-off flag latches: it turns 1 at the first communication point
+//! (or at initialization) at which the terminal voltage, at the current of
+//! the step just made, is below `cells * cutoff_voltage`, and stays 1, since
+//! the voltage recovering once the load drops does not recharge the pack.
+//! The model does not disconnect the load: it goes on delivering what is
+//! drawn.
+
+mod table;
+
+use serde::{Deserialize, Serialize};
+
+use crate::energy::{Battery, BatteryParams};
+use crate::fmi::fmu_state::SerializableModel;
+use crate::variables::{
+    flag, max_output_derivative_order, Capability, DefaultExperiment, FmuInfo, Interfaces,
+};
+
+pub use table::{MODEL_IDENTIFIER, OCV_TABLE};
+
+/// What the battery FMU says of itself.
+pub const INFO: FmuInfo = FmuInfo {
+    model_name: "Battery",
+    model_identifier: MODEL_IDENTIFIER,
+    description: "A battery pack as a Thevenin equivalent circuit (cells in series, an open-circuit voltage \
+                  table per cell, series resistance, one RC pair), integrated exactly over each step for the \
+                  held current: current in, terminal voltage, state of charge, energy drawn and a cut-off flag \
+                  out. Preset: the Yuneec Typhoon H 4S 5400 mAh LiPo",
+    interfaces: Interfaces::CoSimulation,
+    capabilities: CAPABILITIES,
+    default_experiment: DefaultExperiment {
+        start: 0.0,
+        stop: 1200.0,
+        step: 0.01,
+    },
+};
+
+/// The battery FMU's capability flags, in FMI 2.0 and FMI 3.0.
+pub const CAPABILITIES: &[Capability] = &[
+    flag(
+        "needsExecutionTool",
+        Interfaces::CoSimulation,
+        false,
+        "The shared library is the whole FMU.",
+    ),
+    flag(
+        "canBeInstantiatedOnlyOncePerProcess",
+        Interfaces::CoSimulation,
+        false,
+        "Instances share no global state.",
+    ),
+    flag(
+        "canNotUseMemoryManagementFunctions",
+        Interfaces::CoSimulation,
+        true,
+        "The importer's memory callbacks are never called.",
+    )
+    .fmi2_only(),
+    flag(
+        "canGetAndSetFMUstate",
+        Interfaces::CoSimulation,
+        true,
+        "The whole instance (state of charge, RC voltage, energy drawn, cut-off flag) is saved and restored bit \
+         for bit.",
+    ),
+    flag(
+        "canSerializeFMUstate",
+        Interfaces::CoSimulation,
+        true,
+        "A saved state serializes to the same self-checking byte format as the hexacopter's.",
+    ),
+    flag(
+        "providesDirectionalDerivative",
+        Interfaces::CoSimulation,
+        false,
+        "No directional derivatives.",
+    ),
+    flag(
+        "canHandleVariableCommunicationStepSize",
+        Interfaces::CoSimulation,
+        true,
+        "Any communication step: each step is integrated exactly for its held current.",
+    ),
+    flag(
+        "canInterpolateInputs",
+        Interfaces::CoSimulation,
+        false,
+        "The current is held over a step.",
+    )
+    .fmi2_only(),
+    max_output_derivative_order(0, "No output derivatives."),
+    flag(
+        "canRunAsynchronuously",
+        Interfaces::CoSimulation,
+        false,
+        "fmi2DoStep computes the whole step before it returns.",
+    )
+    .fmi2_only(),
+    flag(
+        "providesAdjointDerivatives",
+        Interfaces::CoSimulation,
+        false,
+        "No adjoint derivatives either.",
+    )
+    .fmi3_only(),
+    flag(
+        "providesPerElementDependencies",
+        Interfaces::CoSimulation,
+        false,
+        "Scalar variables only, no arrays.",
+    )
+    .fmi3_only(),
+    crate::fmus::NO_INTERMEDIATE_UPDATE,
+    crate::fmus::NO_EARLY_RETURN,
+    crate::fmus::NO_EARLY_RETURN_AFTER_UPDATE,
+    flag(
+        "hasEventMode",
+        Interfaces::CoSimulation,
+        false,
+        "No events: the cut-off flag changes only inside fmi3DoStep.",
+    )
+    .fmi3_only(),
+    flag(
+        "providesEvaluateDiscreteStates",
+        Interfaces::CoSimulation,
+        false,
+        "The discrete state (the cut-off flag) changes only inside fmi3DoStep.",
+    )
+    .fmi3_only(),
+];
+
+/// The Yuneec Typhoon H's flight battery: a 4S LiPo of 5400 mAh, 14.8 V
+/// nominal, 79.9 Wh (Yuneec's specification). Its cells are given the
+/// open-circuit curve and resistances of the polymer Li-ion cell of Chen and
+/// Rincon-Mora (IEEE Trans. Energy Conversion 21(2), 2006), scaled from
+/// their 850 mAh cell to 5.4 Ah and to four cells in series:
+///
+/// - `E(s) = -1.031 e^(-35 s) + 3.685 + 0.2156 s - 0.1178 s^2 + 0.3201 s^3`
+///   (V) at `s = 0, 0.1, ..., 1`, to 0.1 mV;
+/// - `R_series = 0.07446 ohm` and the short RC pair's `R = 0.04669 ohm`,
+///   `C = 703.6 F` (their values at high state of charge) per cell, the
+///   resistances times 0.85 / 5.4, the capacitance times 5.4 / 0.85, then
+///   four in series (resistances times 4, the capacitance over 4):
+///   0.0469 ohm, 0.0294 ohm, 1117 F (a time constant of 32.8 s);
+/// - a cut-off of 3.3 V per cell, full at the start.
+pub const TYPHOON_H_4S: BatteryParams = BatteryParams {
+    cells: 4,
+    capacity: 5.4,
+    open_circuit_voltage: [
+        2.654, 3.6746, 3.7250, 3.7477, 3.7729, 3.8034, 3.8411, 3.8880, 3.9460, 4.0170, 4.1029,
+    ],
+    series_resistance: 0.0469,
+    rc_resistance: 0.0294,
+    rc_capacitance: 1117.0,
+    cutoff_voltage: 3.3,
+    initial_state_of_charge: 1.0,
+};
+
+/// One battery instance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BatteryPack {
+    /// Parameters, as set; the pack takes them at initialization.
+    pub params: BatteryParams,
+    /// The current drawn (input; A, positive discharging).
+    pub current: f64,
+    battery: Battery,
+    cut_off: bool,
+    time: f64,
+}
+
+impl Default for BatteryPack {
+    fn default() -> Self {
+        Self {
+            params: TYPHOON_H_4S,
+            current: 0.0,
+            battery: Battery::new(TYPHOON_H_4S),
+            cut_off: false,
+            time: 0.0,
+        }
+    }
+}
+
+impl BatteryPack {
+    /// Starts the pack at `start` (s) from its parameters: at its initial
+    /// state of charge, at rest. An error names the parameter.
+    pub fn initialize(&mut self, start: f64) -> Result<(), String> {
+        self.params.validate_naming_the_table(OCV_TABLE)?;
+        self.battery = Battery::new(self.params);
+        self.cut_off = self.battery.is_cut_off();
+        self.time = start;
+        Ok(())
+    }
+
+    /// Delivers the input current from `time` for `h` (s), held. A current
+    /// that is not finite is refused, changing nothing.
+    pub fn step(&mut self, time: f64, h: f64) -> Result<(), String> {
+        self.battery
+            .step(self.current, h)
+            .map_err(|e| format!("input {e}"))?;
+        self.cut_off |= self.battery.is_cut_off();
+        self.time = time + h;
+        Ok(())
+    }
+
+    /// The time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The pack's state.
+    pub fn battery(&self) -> &Battery {
+        &self.battery
+    }
+
+    /// The terminal voltage at the current input (V): the open-circuit
+    /// voltage less the series resistance's drop at that current and the RC
+    /// pair's voltage.
+    pub fn voltage(&self) -> f64 {
+        let b = &self.battery;
+        b.open_circuit_voltage() - self.current * b.params.series_resistance - b.rc_voltage
+    }
+
+    /// Whether the pack has been cut off (latched).
+    pub fn is_cut_off(&self) -> bool {
+        self.cut_off
+    }
+}
+
+impl SerializableModel for BatteryPack {
+    fn check_restored(&self) -> Result<(), String> {
+        if !self.time.is_finite() {
+            return Err(format!("time {} is not finite", self.time));
+        }
+        self.params.validate_naming_the_table(OCV_TABLE)?;
+        let b = &self.battery;
+        b.params
+            .validate_naming_the_table(OCV_TABLE)
+            .map_err(|e| format!("the pack's {e}"))?;
+        for (name, value) in [
+            ("state_of_charge", b.state_of_charge),
+            ("rc_voltage", b.rc_voltage),
+            ("energy_used", b.energy_used),
+            ("the last step's current", b.current),
+        ] {
+            if !value.is_finite() {
+                return Err(format!("{name} = {value} is not finite"));
+            }
+        }
+        Ok(())
+    }
+}
