@@ -46,7 +46,7 @@ def internal(fmu_path):
     return cl.internal_reference(fmu_path, 30.0, 1e-3)
 
 
-@pytest.mark.parametrize("name", ["HexacopterController", "Wind", "HexacopterEstimator"])
+@pytest.mark.parametrize("name", ["HexacopterController", "Wind", "HexacopterEstimator", "Battery"])
 def test_the_other_fmus_validate(name):
     assert validate_fmu(str(FMUS / f"{name}.fmu")) == []
 
@@ -214,6 +214,6 @@ def test_the_turbulence_has_the_mil_spec_intensity_and_is_seeded():
 
 
 def test_the_helper_fmus_offer_co_simulation_only():
-    for name in ["HexacopterController", "Wind", "HexacopterEstimator"]:
+    for name in ["HexacopterController", "Wind", "HexacopterEstimator", "Battery"]:
         md = read_model_description(str(FMUS / f"{name}.fmu"))
         assert md.coSimulation is not None and md.modelExchange is None

@@ -1,7 +1,7 @@
-"""The documents say what the built FMUs declare: for each of the four FMUs
-(Hexacopter, HexacopterController, Wind, HexacopterEstimator), its
+"""The documents say what the built FMUs declare: for each of the five FMUs
+(Hexacopter, HexacopterController, Wind, HexacopterEstimator, Battery), its
 documentation/index.html and its page of docs/ (interface.md, controller.md,
-wind.md, estimator.md) show every capability
+wind.md, estimator.md, battery.md) show every capability
 flag, every variable and every output dependency of the packaged
 modelDescription.xml with the same values; the hexacopter's describe Model
 Exchange; every link between the project's documents resolves; the README
@@ -27,6 +27,7 @@ FMUS = {
     "HexacopterController": (ROOT / "docs" / "controller.md", ["CoSimulation"]),
     "Wind": (ROOT / "docs" / "wind.md", ["CoSimulation"]),
     "HexacopterEstimator": (ROOT / "docs" / "estimator.md", ["CoSimulation"]),
+    "Battery": (ROOT / "docs" / "battery.md", ["CoSimulation"]),
 }
 
 
@@ -219,6 +220,10 @@ def test_docs_page_shows_the_output_dependencies(built, fmu):
     if fmu == "Hexacopter":
         for state in ["x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "p", "q", "r"]:
             assert declared[state][0] == set(), f"{state} feeds through no input"
+    elif fmu == "Battery":
+        # The terminal voltage drops by current * series_resistance at once.
+        feeding = {output: inputs for output, (inputs, _) in declared.items() if inputs}
+        assert feeding == {"voltage": {"current"}}, f"{fmu}: only the voltage feeds through, from the current"
     else:
         assert all(inputs == set() for inputs, _ in declared.values()), f"{fmu}: no output feeds through"
 
@@ -229,7 +234,7 @@ def test_html_shows_the_output_dependencies(built, fmu):
     check_dependency_rows(rows, built[fmu][0], f"{fmu}.fmu documentation/index.html")
 
 
-@pytest.mark.parametrize("fmu", ["HexacopterController", "Wind", "HexacopterEstimator"])
+@pytest.mark.parametrize("fmu", ["HexacopterController", "Wind", "HexacopterEstimator", "Battery"])
 def test_shared_variables_have_the_hexacopters_value_references(built, fmu):
     """The page's table of variables shared with the hexacopter lists every
     variable of the same name in both FMUs, with both value references."""

@@ -30,7 +30,7 @@ sys.path.insert(0, str(ROOT / "scripts"))
 import closed_loop as cl  # noqa: E402
 
 SYSTEMS = ROOT / "systems"
-NAMES = ["Hexacopter", "HexacopterController", "Wind", "HexacopterEstimator"]
+NAMES = ["Hexacopter", "HexacopterController", "Wind", "HexacopterEstimator", "Battery"]
 # The FMUs of systems/closed_loop.ssp and its FMI 3.0 twin.
 SYSTEM_NAMES = ["Hexacopter", "HexacopterController", "Wind"]
 SCENARIOS = ["section_4_1", "section_4_2"]

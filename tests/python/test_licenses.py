@@ -22,10 +22,10 @@ import pytest
 
 from conftest import ROOT
 
-NAMES = ["Hexacopter", "HexacopterController", "Wind", "HexacopterEstimator"]
+NAMES = ["Hexacopter", "HexacopterController", "Wind", "HexacopterEstimator", "Battery"]
 # Each FMU's cargo package.
 PACKAGES = {"Hexacopter": "hexacopter", "HexacopterController": "hexacopter-controller-fmu", "Wind": "wind-fmu",
-            "HexacopterEstimator": "hexacopter-estimator-fmu"}
+            "HexacopterEstimator": "hexacopter-estimator-fmu", "Battery": "battery-fmu"}
 # The Rust target of each binaries folder, FMI 2.0's names and FMI 3.0's platform tuples.
 TRIPLES = {
     "linux64": "x86_64-unknown-linux-gnu", "x86_64-linux": "x86_64-unknown-linux-gnu",

@@ -148,7 +148,7 @@ assert execution.add_local_slave(local_slave=CosimLocalSlave(fmu_path=sys.argv[1
 """
 
 
-@pytest.mark.parametrize("name", ["Hexacopter", "HexacopterController", "Wind", "HexacopterEstimator"])
+@pytest.mark.parametrize("name", ["Hexacopter", "HexacopterController", "Wind", "HexacopterEstimator", "Battery"])
 def test_libcosim_loads_the_fmu_without_an_error_or_warning(fmu_path, name):
     """libcosim parses the model description with the FMI Library, which logs
     at error level, whatever the log level, an FMI 2.0 independent variable

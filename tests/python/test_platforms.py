@@ -25,10 +25,10 @@ import macho
 from platforms import BUILT_ONLY, RUNNERS, C, copy_binary, flight_plan, read_flight, scenario_plan
 from test_valgrind import CASE_IDS, CASES, SOURCES, STEPS, check_every_function, importer_arguments
 
-NAMES = ["Hexacopter", "HexacopterController", "Wind", "HexacopterEstimator"]
+NAMES = ["Hexacopter", "HexacopterController", "Wind", "HexacopterEstimator", "Battery"]
 # Each FMU's library crate (Cargo.toml's [lib] name).
 LIB_NAMES = {"Hexacopter": "hexacopter", "HexacopterController": "HexacopterController", "Wind": "Wind",
-             "HexacopterEstimator": "HexacopterEstimator"}
+             "HexacopterEstimator": "HexacopterEstimator", "Battery": "Battery"}
 ARCHIVES = [(version, name) for version in ("fmi2", "fmi3") for name in NAMES]
 ARCHIVE_IDS = [f"{version}-{name}" for version, name in ARCHIVES]
 EXTENSIONS = {"linux64": "so", "win64": "dll", "aarch64-linux": "so", "darwin64": "dylib", "aarch64-darwin": "dylib"}

@@ -49,7 +49,7 @@ C_REFERENCES = {
 # output it saves and restores, and a Real (Float64) input with the value it
 # sets, looked up by name in each version's model description.
 CS_ONLY = {"HexacopterController": ("motor_speed_cmd[1]", "z", -1.0), "Wind": ("wind_x", "z", 10.0),
-           "HexacopterEstimator": ("x", "gps_x", 3.0)}
+           "HexacopterEstimator": ("x", "gps_x", 3.0), "Battery": ("voltage", "current", 10.0)}
 
 # Each version's Linux binary folder in its archives.
 PLATFORMS = {"fmi2": "linux64", "fmi3": "x86_64-linux"}
