@@ -8,7 +8,8 @@ pub struct UnitDef {
     pub name: &'static str,
     /// Exponents of kg, m, s, A, K, mol, cd, rad; None for a unit whose
     /// exponents are not integers (the noise densities, per sqrt(Hz)), which
-    /// FMI's BaseUnit cannot express.
+    /// FMI's BaseUnit cannot express, and for one that is a multiple of its
+    /// SI unit (Ah, 3600 A s), whose factor this table does not carry.
     pub base: Option<[i32; 8]>,
     /// Display units: (name, factor).
     pub display: &'static [(&'static str, f64)],
@@ -205,5 +206,20 @@ pub const UNITS: &[UnitDef] = &[
         name: "rad/(s.V)",
         base: Some([-1, -2, 2, 1, 0, 0, 0, 1]),
         display: &[("rpm/V", RPM_PER_RAD_S)],
+    },
+    UnitDef {
+        name: "F",
+        base: Some([-1, -2, 4, 2, 0, 0, 0, 0]),
+        display: &[],
+    },
+    UnitDef {
+        name: "J",
+        base: Some([1, 2, -2, 0, 0, 0, 0, 0]),
+        display: &[("Wh", 1.0 / 3600.0)],
+    },
+    UnitDef {
+        name: "Ah",
+        base: None,
+        display: &[],
     },
 ];
