@@ -44,13 +44,33 @@ MASTERS = ["fmpy", "libcosim", "ecos", "fmucontainer"]
 RECORDED = ["x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "p", "q", "r"]
 
 
+# What a system with a battery records besides the state: the plant's
+# electrics and the battery's outputs, and which of them are connected
+# (`bus_current` to the battery, `voltage` to the plant's bus).
+ELECTRICS = ["bus_current", "electrical_power", "motor_voltage_limited", "thrust_available"]
+BATTERY = ["voltage", "state_of_charge", "energy_used", "open_circuit_voltage", "cut_off"]
+CONNECTED = {("plant", "bus_current"), ("battery", "voltage")}
+
+
 def recorded(components):
     """(component, variable, key) of what a run records: the plant's state,
-    and where the system has an estimator its estimate as `estimate.<name>`."""
+    where the system has an estimator its estimate as `estimate.<name>`, and
+    where it has a battery the electrics as `<name>` and the battery's
+    outputs as `battery.<name>`."""
     pairs = [("plant", n, n) for n in RECORDED]
     if "estimator" in components:
         pairs += [("estimator", n, f"estimate.{n}") for n in RECORDED]
+    if "battery" in components:
+        pairs += [("plant", n, n) for n in ELECTRICS]
+        pairs += [("battery", n, f"battery.{n}") for n in BATTERY]
     return pairs
+
+
+def unconnected_energy(components):
+    """The recorded electrics and battery outputs that no connection reads:
+    a container FMU exposes them as outputs of its own."""
+    return [(c, n, key) for c, n, key in recorded(components)
+            if c in ("plant", "battery") and n in ELECTRICS + BATTERY and (c, n) not in CONNECTED]
 
 
 def read_system(ssp):
@@ -148,6 +168,8 @@ def build_container(ssp, components, step, directory, fmi_version=2):
         plant = embedded[pathlib.Path(components["plant"][0]).name]
         for name in RECORDED[3:]:
             assembly.root.add_output(plant, name, f"true_{name}")
+    for c, name, _ in unconnected_energy(components):
+        assembly.root.add_output(embedded[pathlib.Path(components[c][0]).name], name, f"{c}_{name}")
     assembly.make_fmu(fmi_version=fmi_version)
     return directory / local.with_suffix(".fmu").name
 
@@ -160,19 +182,39 @@ def run_fmucontainer(ssp, components, set_name, step, stop, fmi_version=2):
     names = {key: f"{prefix[c]}.{n}" for c, n, key in recorded(components)}
     if "estimator" in components:
         names |= {n: f"true_{n}" for n in RECORDED[3:]}
+    names |= {key: f"{c}_{n}" for c, n, key in unconnected_energy(components)}
     r = simulate_fmu(str(container), stop_time=stop, step_size=step, output_interval=step,
                      output=list(names.values()))
     # The first row is the initial state; drop it, as the other masters record after each step.
     return {"time": r["time"][1:], **{key: r[name][1:] for key, name in names.items()}}
 
 
+def bound(ssp, components, component, name):
+    """The value of `name` in `component`: its binding in the SSD, else the
+    start value in its FMU's model description."""
+    source, values = components[component]
+    if name in values:
+        return values[name]
+    from fmpy import read_model_description
+    with tempfile.TemporaryDirectory() as directory:
+        zipfile.ZipFile(ssp).extract(source, directory)
+        md = read_model_description(str(pathlib.Path(directory) / source))
+    return float(next(v.start for v in md.modelVariables if v.name == name))
+
+
 def run(master, ssp, **options):
     """The master's run of the system: arrays of the plant's state after each
-    step. `options` go to the master (fmucontainer: `fmi_version`)."""
+    step, with the controller's set point, the plant's weight (N) and, with
+    a battery, its capacity (Ah). `options` go to the master (fmucontainer:
+    `fmi_version`)."""
     components, set_name, step, stop = read_system(ssp)
     started = time.perf_counter()
     result = globals()[f"run_{master}"](ssp, components, set_name, step, stop, **options)
     result["seconds"] = time.perf_counter() - started
+    result["set_point"] = tuple(bound(ssp, components, "controller", n) for n in ("x_ref", "y_ref", "z_ref"))
+    result["weight"] = bound(ssp, components, "plant", "mass") * bound(ssp, components, "plant", "g")
+    if "battery" in components:
+        result["capacity"] = bound(ssp, components, "battery", "capacity")
     return result
 
 
@@ -194,19 +236,23 @@ def write_results(result, master, out):
     from simulate import plot_error, plot_tracking, plot_trajectory, DEG
     out.mkdir(parents=True, exist_ok=True)
     n = len(result["time"])
+    target = result["set_point"]
     table = {"time": result["time"], **{k: result[k] for k in RECORDED},
-             "x_ref": np.full(n, 10.0), "y_ref": np.full(n, 5.0), "z_ref": np.full(n, 5.0)}
+             "x_ref": np.full(n, target[0]), "y_ref": np.full(n, target[1]), "z_ref": np.full(n, target[2])}
     names = list(table)
     np.savetxt(out / "trajectory.csv", np.column_stack([table[k] for k in names]), delimiter=",",
                header=",".join(names), comments="", fmt="%.12g")
     r = np.rec.fromarrays([table[k] for k in names], names=names)
-    plot_trajectory(r, out / "trajectory_3d.png", f"Closed loop through {master}", (10.0, 5.0, 5.0))
+    plot_trajectory(r, out / "trajectory_3d.png", f"Closed loop through {master}", target)
     plot_tracking(r, out / "position.png", f"Closed loop through {master}: position", [
         ("x", "x_ref", 1, "x", "m"), ("y", "y_ref", 1, "y", "m"), ("z", "z_ref", 1, "z", "m"),
         ("roll", None, DEG, "roll", "deg"), ("pitch", None, DEG, "pitch", "deg")])
     plot_error(r, out / "tracking_error.png", f"Closed loop through {master}: tracking error")
     if "estimate.x" in result:
         plot_estimate(result, out / "estimate.png", f"Closed loop on estimates through {master}")
+    if "battery.voltage" in result:
+        import endurance
+        endurance.plot(result, out / "energy.png", f"Hover until the cut-off through {master}", result["weight"])
 
 
 def estimation_error(result):
@@ -259,7 +305,7 @@ def main():
     out = pathlib.Path(args.out) / f"{pathlib.Path(args.ssp).stem}_{args.master}"
     write_results(result, args.master, out)
     i = np.argmin(np.abs(result["time"] - 20.0))
-    d = np.sqrt((result["x"][i] - 10) ** 2 + (result["y"][i] - 5) ** 2 + (result["z"][i] - 5) ** 2)
+    d = np.sqrt(sum((result[n][i] - x) ** 2 for n, x in zip("xyz", result["set_point"])))
     print(f"{args.ssp} through {args.master}: {result['time'][-1]:.3f} s simulated in {result['seconds']:.2f} s; "
           f"{d:.4f} m from the set point at 20 s; wrote {out}/")
     if "estimate.x" in result:
@@ -267,6 +313,9 @@ def main():
         rms = [np.sqrt(np.mean(e[late] ** 2)) for e in estimation_error(result)]
         print(f"estimation error RMS from 5 s: position {rms[0]:.3f} m, velocity {rms[1]:.3f} m/s, "
               f"attitude {np.degrees(rms[2]):.2f} deg")
+    if "battery.voltage" in result:
+        import endurance
+        print("\n".join(endurance.report(endurance.summary(result, result["capacity"], result["weight"]))))
 
 
 if __name__ == "__main__":

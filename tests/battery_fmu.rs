@@ -189,7 +189,8 @@ fn the_state_does_not_depend_on_the_communication_step() {
 }
 
 /// At 10 A the preset reaches 3.3 V per cell at s = 0.082, after 1784.6 s;
-/// the flag then stays 1 with the load gone.
+/// the flag rises `cutoff_time` (10 s) later and then stays 1 with the load
+/// gone.
 #[test]
 fn the_cut_off_latches_at_the_closed_form_time() {
     let mut inst = initialized();
@@ -221,7 +222,11 @@ fn the_cut_off_latches_at_the_closed_form_time() {
         "cut off at {t:.2} s (closed form {lo:.4} s), state of charge {:.4}",
         get(&inst, "state_of_charge")
     );
-    assert!(t >= lo && t - lo <= h + 1e-9, "{t} against {lo}");
+    let delay = hexacopter::fmus::battery::DEFAULT_CUTOFF_TIME;
+    assert!(
+        t >= lo + delay && t - (lo + delay) <= h + 1e-9,
+        "{t} against {lo} + {delay}"
+    );
     // The load gone, the voltage recovers above the cut-off, the flag stays.
     set(&mut inst, "current", 0.0).unwrap();
     for j in 0..1000 {
@@ -397,4 +402,29 @@ fn the_table_has_one_input_and_the_voltage_feeds_through_from_it() {
         assert_eq!(v.feedthrough, expected, "{}", v.name);
     }
     assert_eq!(BatteryPack::INFO.model_identifier, "Battery");
+}
+
+/// A sag shorter than `cutoff_time` under a peak load (150 A for 5 s drops
+/// a full pack to 16.4 - 150 x 0.0469 - v = 9 V, below 13.2 V) is not a
+/// cut-off; the same load held past it is.
+#[test]
+fn a_short_sag_under_a_peak_load_is_no_cut_off() {
+    let mut inst = initialized();
+    let h = 0.01;
+    let mut t = 0.0;
+    let run = |inst: &mut _, current: f64, seconds: f64, t: &mut f64| {
+        set(inst, "current", current).unwrap();
+        for _ in 0..(seconds / h).round() as u32 {
+            inst.do_step(*t, h).unwrap();
+            *t += h;
+        }
+    };
+    run(&mut inst, 150.0, 5.0, &mut t);
+    assert!(get(&inst, "voltage") < CELLS * 3.3, "{}", get(&inst, "voltage"));
+    run(&mut inst, 10.0, 60.0, &mut t);
+    assert_eq!(get(&inst, "cut_off"), 0.0);
+    run(&mut inst, 150.0, 9.9, &mut t);
+    assert_eq!(get(&inst, "cut_off"), 0.0);
+    run(&mut inst, 150.0, 0.2, &mut t);
+    assert_eq!(get(&inst, "cut_off"), 1.0);
 }

@@ -22,6 +22,7 @@ fn electrics() -> MotorElectrics {
         resistance: R,
         no_load_current: I0,
         esc_efficiency: ESC,
+        esc_current_max: 0.0,
     }
 }
 
@@ -270,4 +271,44 @@ fn bad_electrical_parameters_are_refused_by_name() {
         let message = sim.initialize(0.0).unwrap_err().to_string();
         assert!(message.contains(name), "{message}");
     }
+}
+
+#[test]
+fn an_esc_current_limit_bounds_the_spin_up_and_the_top_speed() {
+    // With I_max = 20 A: from rest toward a command above what the bus
+    // gives, each motor takes at most 20 A (where the bus alone would let
+    // the stall current V_bus / R = 152 A through), and the speed settles
+    // where the drag torque takes 20 A, sqrt((I_max - I_0) / (K_v C_tau)),
+    // below the voltage's reachable speed.
+    let i_max = 20.0;
+    let a = Airframe {
+        motor_electrics: MotorElectrics {
+            esc_current_max: i_max,
+            ..electrics()
+        },
+        ..airframe(true)
+    };
+    let mut sim = hovering(a, 0.0);
+    sim.inputs.motor_speeds = [1500.0; ROTOR_COUNT];
+    let top = ((i_max - I0) / (KV * a.c_tau)).sqrt();
+    assert!(top < reachable(BUS, a.c_tau));
+    // Near the top the torque to spare, C_tau (top^2 - w^2) ~ 2 C_tau top (top - w),
+    // sets a time constant J_r / (2 C_tau top) = 0.18 s: 3 s leave 1e-7 of it.
+    for k in 0..3000 {
+        sim.step(k as f64 * H, H).unwrap();
+        let draw = sim.plant().motor_draws()[0];
+        assert!(
+            draw.current <= i_max * (1.0 + 1e-12),
+            "step {k}: {} A",
+            draw.current
+        );
+        assert!(
+            draw.voltage <= BUS * (1.0 + 1e-12),
+            "step {k}: {} V",
+            draw.voltage
+        );
+    }
+    let w = sim.plant().rotor_speeds()[0];
+    assert!(close(w, top, 1e-6), "{w} against {top}");
+    assert!(sim.plant().is_voltage_limited());
 }

@@ -66,7 +66,7 @@ fn start_values_lie_within_their_ranges() {
 /// interface changes it, and then this line with it, deliberately.
 #[test]
 fn guid_is_pinned_to_the_interface() {
-    assert_eq!(guid::<Simulator>(), "{37788434-7f55-d805-39e1-ba8a99c2976d}");
+    assert_eq!(guid::<Simulator>(), "{3f6c2886-ed11-0164-95f3-dc355dbe53f2}");
 }
 
 /// FMI 3.0 wants value references unique across all types: each table's

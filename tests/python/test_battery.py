@@ -56,14 +56,16 @@ def test_ten_amperes_for_100_s_against_the_closed_form(version):
     assert np.all(result["cut_off"] == 0.0)
 
 
-def test_the_cut_off_latches_near_1785_s_at_10_a():
+def test_the_cut_off_latches_10_s_after_the_voltage_falls_below_it_at_10_a():
     result = simulate_fmu(str(ARCHIVES["fmi2"]), stop_time=1900.0, step_size=0.1, output_interval=0.1,
                           start_values={"current": 10.0}, output=["cut_off", "voltage"])
     first = int(np.argmax(result["cut_off"] == 1.0))
     assert result["cut_off"][first] == 1.0 and np.all(result["cut_off"][first:] == 1.0)
-    # tests/battery_fmu.rs solves the closed form: 1784.62 s.
-    assert abs(result["time"][first] - 1784.6) < 0.2, result["time"][first]
-    assert result["voltage"][first] < CELLS * 3.3 <= result["voltage"][first - 1]
+    below = int(np.argmax(result["voltage"] < CELLS * 3.3))
+    # tests/battery_fmu.rs solves the closed form: below 3.3 V per cell at
+    # 1784.62 s, and the flag rises cutoff_time = 10 s later.
+    assert abs(result["time"][below] - 1784.6) < 0.2, result["time"][below]
+    assert abs(result["time"][first] - result["time"][below] - 10.0) < 0.1 + 1e-9
 
 
 @pytest.mark.parametrize("version", ARCHIVES)

@@ -25,6 +25,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use hexacopter_core::fmus::battery::BatteryPack;
 use hexacopter_core::fmus::controller::Controller;
 use hexacopter_core::fmus::estimator::{Estimator, EstimatorParams, SENSOR_INPUTS as SENSORS};
 use hexacopter_core::fmus::hexacopter::ROTOR_COMMANDS;
@@ -36,10 +37,32 @@ use zip::{CompressionMethod, DateTime, ZipWriter};
 
 use crate::root;
 
-/// The communication step of the systems (s).
+/// The communication step of the flight systems (s).
 pub const STEP: f64 = 1e-3;
-/// Their stop time (s).
-const STOP: f64 = 30.0;
+
+/// A system's fixed communication step and stop time (s).
+#[derive(Debug, Clone, Copy)]
+struct Timing {
+    step: f64,
+    stop: f64,
+}
+
+/// The flight systems': the section 4.2 task, 30 s in steps of 1 ms.
+const FLIGHT: Timing = Timing {
+    step: STEP,
+    stop: 30.0,
+};
+
+/// The endurance system's: a hover of 930 s, past the battery's cut-off, in
+/// steps of 5 ms, at each of which the controller samples. A fifth of the
+/// flight systems' steps per simulated second keeps a run through fmpy's
+/// Python master to a minute or so; at 10 ms the yaw loop, whose torque
+/// needs 3.7 times the speed differences with this drag torque, breaks into
+/// a limit cycle against the ESCs' current limit and the vehicle falls.
+const ENDURANCE: Timing = Timing {
+    step: 0.005,
+    stop: 930.0,
+};
 
 /// One component of a system: its name, FMU and parameter values.
 struct Component {
@@ -84,15 +107,37 @@ fn parameters_of<M: FmuModel>(values: &[(&str, toml::Value)]) -> Vec<(String, Va
         .collect()
 }
 
+/// The `[parameters]` of the airframe preset `name`.
 fn airframe(name: &str) -> Result<Vec<(String, toml::Value)>, String> {
+    preset_table(name, "parameters")
+}
+
+/// The table `[table]` of the airframe preset `name`: FMU parameters by name.
+fn preset_table(name: &str, table: &str) -> Result<Vec<(String, toml::Value)>, String> {
     let path = root().join("airframes").join(format!("{name}.toml"));
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let table: toml::Table = text.parse().map_err(|e| format!("{}: {e}", path.display()))?;
-    let parameters = table
-        .get("parameters")
+    let preset: toml::Table = text.parse().map_err(|e| format!("{}: {e}", path.display()))?;
+    let values = preset
+        .get(table)
         .and_then(toml::Value::as_table)
-        .ok_or_else(|| format!("{}: no [parameters]", path.display()))?;
-    Ok(parameters.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
+        .ok_or_else(|| format!("{}: no [{table}]", path.display()))?;
+    Ok(values.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
+}
+
+/// `base` with each value of `overrides` in place of the one of its name,
+/// and those `base` does not name after it.
+fn overridden(
+    base: &[(String, toml::Value)],
+    overrides: &[(String, toml::Value)],
+) -> Vec<(String, toml::Value)> {
+    let mut values = base.to_vec();
+    for (name, value) in overrides {
+        match values.iter_mut().find(|(n, _)| n == name) {
+            Some(slot) => slot.1 = value.clone(),
+            None => values.push((name.clone(), value.clone())),
+        }
+    }
+    values
 }
 
 /// How the controller knows the state.
@@ -212,19 +257,29 @@ fn components(
     Ok(components)
 }
 
-/// (start element, start connector, end element, end connector).
-fn connections(feedback: Feedback) -> Vec<(&'static str, &'static str, &'static str, &'static str)> {
-    let mut c: Vec<_> = match feedback {
-        Feedback::TrueState => STATE.iter().map(|&s| ("plant", s, "controller", s)).collect(),
-        Feedback::Estimate => {
-            let mut c: Vec<_> = SENSORS.iter().map(|&s| ("plant", s, "estimator", s)).collect();
-            c.extend(STATE.iter().map(|&s| ("estimator", s, "controller", s)));
-            c
-        }
+/// (start element, start connector, end element, end connector): the
+/// controller reads the plant's state (or, with an estimator, the
+/// estimator's estimate of it from the plant's sensors), the plant its
+/// commands; a wind field blows on the plant where it is; a battery feeds
+/// the plant's bus and carries its current.
+fn connections(components: &[Component]) -> Vec<(&'static str, &'static str, &'static str, &'static str)> {
+    let has = |name: &str| components.iter().any(|c| c.name == name);
+    let mut c: Vec<_> = if has("estimator") {
+        let mut c: Vec<_> = SENSORS.iter().map(|&s| ("plant", s, "estimator", s)).collect();
+        c.extend(STATE.iter().map(|&s| ("estimator", s, "controller", s)));
+        c
+    } else {
+        STATE.iter().map(|&s| ("plant", s, "controller", s)).collect()
     };
     c.extend(ROTOR_COMMANDS.iter().map(|&m| ("controller", m, "plant", m)));
-    c.extend(WIND.iter().map(|&w| ("wind", w, "plant", w)));
-    c.extend(POSITION.iter().map(|&p| ("plant", p, "wind", p)));
+    if has("wind") {
+        c.extend(WIND.iter().map(|&w| ("wind", w, "plant", w)));
+        c.extend(POSITION.iter().map(|&p| ("plant", p, "wind", p)));
+    }
+    if has("battery") {
+        c.push(("battery", "voltage", "plant", "bus_voltage"));
+        c.push(("plant", "bus_current", "battery", "current"));
+    }
     c
 }
 
@@ -236,15 +291,14 @@ fn escape(text: &str) -> String {
 }
 
 /// `SystemStructure.ssd` of the system `name` with `components`.
-fn ssd(name: &str, description: &str, parameter_set: &str, components: &[Component]) -> String {
-    let feedback = if components
-        .iter()
-        .any(|c| c.identifier == Estimator::INFO.model_identifier)
-    {
-        Feedback::Estimate
-    } else {
-        Feedback::TrueState
-    };
+fn ssd(
+    name: &str,
+    description: &str,
+    parameter_set: &str,
+    components: &[Component],
+    timing: Timing,
+) -> String {
+    let Timing { step, stop } = timing;
     let mut x = String::new();
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     x.push_str(&format!(
@@ -291,7 +345,7 @@ fn ssd(name: &str, description: &str, parameter_set: &str, components: &[Compone
         x.push_str("                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n      </ssd:Component>\n");
     }
     x.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
-    for (se, sc, ee, ec) in connections(feedback) {
+    for (se, sc, ee, ec) in connections(components) {
         x.push_str(&format!(
             "      <ssd:Connection startElement=\"{se}\" startConnector=\"{}\" endElement=\"{ee}\" endConnector=\"{}\"/>\n",
             escape(sc),
@@ -300,9 +354,9 @@ fn ssd(name: &str, description: &str, parameter_set: &str, components: &[Compone
     }
     x.push_str("    </ssd:Connections>\n  </ssd:System>\n");
     x.push_str(&format!(
-        "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{STOP:?}\">\n    <ssd:Annotations>\n      \
+        "  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{stop:?}\">\n    <ssd:Annotations>\n      \
          <ssc:Annotation type=\"com.opensimulationplatform\">\n        <osp:Algorithm>\n          \
-         <osp:FixedStepAlgorithm baseStepSize=\"{STEP:?}\"/>\n        </osp:Algorithm>\n      </ssc:Annotation>\n    \
+         <osp:FixedStepAlgorithm baseStepSize=\"{step:?}\"/>\n        </osp:Algorithm>\n      </ssc:Annotation>\n    \
          </ssd:Annotations>\n  </ssd:DefaultExperiment>\n"
     ));
     x.push_str("</ssd:SystemStructureDescription>\n");
@@ -342,6 +396,69 @@ fn write_ssp(
     Ok(path)
 }
 
+/// The plant's outputs of the motors' electrics that the endurance system records.
+const ELECTRICS: [&str; 4] = [
+    "bus_current",
+    "electrical_power",
+    "motor_voltage_limited",
+    "thrust_available",
+];
+/// The battery's outputs that it records (`voltage` feeds the plant's bus).
+const BATTERY: [&str; 5] = [
+    "voltage",
+    "state_of_charge",
+    "energy_used",
+    "open_circuit_voltage",
+    "cut_off",
+];
+
+/// The endurance system's components: the `typhoon_h480` plant with the
+/// motors, ESCs and drag torque of the preset's `[endurance]` table, its
+/// controller holding a hover at 5 m above the start, and the battery FMU
+/// with its defaults (the Typhoon H's pack), no wind.
+fn endurance_components() -> Result<Vec<Component>, String> {
+    let values = overridden(
+        &airframe("typhoon_h480")?,
+        &preset_table("typhoon_h480", "endurance")?,
+    );
+    let values: Vec<(&str, toml::Value)> = values.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
+    let plant_values: Vec<(&str, toml::Value)> = [("control_mode", toml::Value::Integer(0))]
+        .into_iter()
+        .chain(values.iter().cloned())
+        .collect();
+    let controller_values: Vec<(&str, toml::Value)> = [
+        ("control_mode", toml::Value::Integer(2)),
+        ("z_ref", toml::Value::Float(5.0)),
+        ("control_period", toml::Value::Float(ENDURANCE.step)),
+    ]
+    .into_iter()
+    .chain(values.iter().cloned())
+    .collect();
+    Ok(vec![
+        Component {
+            name: "plant",
+            identifier: Simulator::INFO.model_identifier,
+            parameters: parameters_of::<Simulator>(&plant_values),
+            inputs: ROTOR_COMMANDS.iter().copied().chain(["bus_voltage"]).collect(),
+            outputs: STATE.iter().chain(&ELECTRICS).copied().collect(),
+        },
+        Component {
+            name: "controller",
+            identifier: Controller::INFO.model_identifier,
+            parameters: parameters_of::<Controller>(&controller_values),
+            inputs: STATE.to_vec(),
+            outputs: ROTOR_COMMANDS.to_vec(),
+        },
+        Component {
+            name: "battery",
+            identifier: BatteryPack::INFO.model_identifier,
+            parameters: parameters_of::<BatteryPack>(&values),
+            inputs: vec!["current"],
+            outputs: BATTERY.to_vec(),
+        },
+    ])
+}
+
 /// What the calm system is.
 const CALM: &str =
     "The hexacopter (control mode 0), its controller FMU and a calm wind: the paper's section 4.2 task";
@@ -370,10 +487,25 @@ pub fn generate(fmu_dir: &Path, fmi3_dir: &Path, dir: &Path) -> Result<Vec<PathB
         ],
         Feedback::TrueState,
     )?;
+    let endurance = endurance_components()?;
     Ok(vec![
         write_ssp(
+            "endurance",
+            &ssd(
+                "endurance",
+                "The Typhoon-like hexacopter with its motors' electrics, its controller FMU holding a hover at 5 m, \
+                 and the battery FMU feeding the bus (the Typhoon H's 4S 5400 mAh pack): a hover past the cut-off",
+                "endurance",
+                &endurance,
+                ENDURANCE,
+            ),
+            fmu_dir,
+            dir,
+            &endurance,
+        )?,
+        write_ssp(
             "closed_loop",
-            &ssd("closed_loop", CALM, "section_4_2", &calm),
+            &ssd("closed_loop", CALM, "section_4_2", &calm, FLIGHT),
             fmu_dir,
             dir,
             &calm,
@@ -386,6 +518,7 @@ pub fn generate(fmu_dir: &Path, fmi3_dir: &Path, dir: &Path) -> Result<Vec<PathB
                  the section 4.2 task",
                 "section_4_2_windy",
                 &windy,
+                FLIGHT,
             ),
             fmu_dir,
             dir,
@@ -399,6 +532,7 @@ pub fn generate(fmu_dir: &Path, fmi3_dir: &Path, dir: &Path) -> Result<Vec<PathB
                  flying on the estimate, and a calm wind: the section 4.2 task",
                 "section_4_2_sensors",
                 &sensors,
+                FLIGHT,
             ),
             fmu_dir,
             dir,
@@ -406,7 +540,13 @@ pub fn generate(fmu_dir: &Path, fmi3_dir: &Path, dir: &Path) -> Result<Vec<PathB
         )?,
         write_ssp(
             "closed_loop_fmi3",
-            &ssd("closed_loop_fmi3", &format!("{CALM}, as FMI 3.0 FMUs"), "section_4_2", &calm),
+            &ssd(
+                "closed_loop_fmi3",
+                &format!("{CALM}, as FMI 3.0 FMUs"),
+                "section_4_2",
+                &calm,
+                FLIGHT,
+            ),
             fmi3_dir,
             dir,
             &calm,

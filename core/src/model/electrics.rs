@@ -20,13 +20,15 @@
 //!
 //! What the bus limits: a speed that needs more than `V_bus` cannot be held.
 //! The steady speed at which `V_i = V_bus` is the rotor's reachable speed,
-//! the root of `R K_v eta_i C_tau w^2 + w / K_v - (V_bus - R I_0) = 0`; the
-//! rotor's command is limited to it. While a motor with lag accelerates, the
-//! most current the bus can drive, `(V_bus - w_i / K_v) / R`, bounds its
-//! torque and so its acceleration: `dw_i/dt` is at most `(K_t ((V_bus - w_i
-//! / K_v) / R - I_0) - eta_i C_tau w_i^2) / J_i`, and the lag's rate is
-//! taken where it is lower. Both bounds are the same condition, `V_i <=
-//! V_bus`, the first at rest and the second in motion.
+//! the root of `R K_v eta_i C_tau w^2 + w / K_v - (V_bus - R I_0) = 0`; with
+//! an ESC current limit `I_max`, the speed that takes `I_max` if that is
+//! lower. The rotor's command is limited to it. While a motor with lag
+//! accelerates, the most current it can take, the bus's `(V_bus - w_i /
+//! K_v) / R` or `I_max` if lower (the ESC's limit keeps a spin-up from
+//! drawing the stall current `V_bus / R`), bounds its torque and so its
+//! acceleration, `dw_i/dt <= (K_t (I_most - I_0) - eta_i C_tau w_i^2) /
+//! J_i`; the lag's rate is taken where it is lower. The bounds are the same
+//! conditions, `V_i <= V_bus` and `I_i <= I_max`, at rest and in motion.
 
 use nalgebra::{convert, RealField};
 use serde::{Deserialize, Serialize};
@@ -46,6 +48,8 @@ pub struct MotorElectrics {
     pub no_load_current: f64,
     /// ESC efficiency, in (0, 1].
     pub esc_efficiency: f64,
+    /// The most current an ESC gives its motor (A); 0: no limit.
+    pub esc_current_max: f64,
 }
 
 impl Default for MotorElectrics {
@@ -56,6 +60,7 @@ impl Default for MotorElectrics {
             resistance: 0.0,
             no_load_current: 0.0,
             esc_efficiency: 1.0,
+            esc_current_max: 0.0,
         }
     }
 }
@@ -82,11 +87,12 @@ impl MotorElectrics {
         self.kv > 0.0
     }
 
-    /// The speed (rad/s) at which a rotor of drag-torque coefficient `drag`
-    /// (`eta_i C_tau`, N m/(rad/s)^2) needs the whole bus voltage
-    /// `bus_voltage` (V) at a steady speed: the positive root of `R K_v drag
-    /// w^2 + w / K_v - (V_bus - R I_0) = 0`, in the form without
-    /// cancellation; 0 when the bus does not cover the no-load loss.
+    /// The top steady speed (rad/s) of a rotor of drag-torque coefficient
+    /// `drag` (`eta_i C_tau`, N m/(rad/s)^2) on `bus_voltage` (V): where it
+    /// needs the whole bus, the positive root of `R K_v drag w^2 + w / K_v -
+    /// (V_bus - R I_0) = 0` in the form without cancellation (0 when the bus
+    /// does not cover the no-load loss), or, if lower, where it needs the
+    /// ESC's largest current, `drag w^2 K_v + I_0 = I_max`.
     pub fn reachable_speed(&self, bus_voltage: f64, drag: f64) -> f64 {
         let headroom = bus_voltage - self.resistance * self.no_load_current;
         if headroom.is_nan() || headroom <= 0.0 {
@@ -94,20 +100,39 @@ impl MotorElectrics {
         }
         let b = 1.0 / self.kv;
         let a = self.resistance * self.kv * drag;
-        2.0 * headroom / (b + (b * b + 4.0 * a * headroom).sqrt())
+        let by_voltage = 2.0 * headroom / (b + (b * b + 4.0 * a * headroom).sqrt());
+        if self.esc_current_max > 0.0 && drag > 0.0 {
+            let torque = ((self.esc_current_max - self.no_load_current) / self.kv).max(0.0);
+            by_voltage.min((torque / drag).sqrt())
+        } else {
+            by_voltage
+        }
     }
 
     /// The largest rate (rad/s^2) at which the rotor at speed `w` (rad/s),
     /// of drag-torque coefficient `drag` and inertia `inertia` (kg m^2),
-    /// can speed up on `bus_voltage` (V); None when nothing bounds it (no
-    /// resistance, or no inertia: the speed then jumps and only the
-    /// reachable speed limits it).
+    /// can speed up on `bus_voltage` (V): with the most current the motor
+    /// takes, the bus's `(V_bus - w / K_v) / R` or the ESC's limit, if
+    /// lower. None when nothing bounds it (no resistance and no ESC limit,
+    /// or no inertia: the speed then jumps and only the reachable speed
+    /// limits it).
     pub fn rate_limit<T: RealField + Copy>(&self, w: T, bus_voltage: T, drag: T, inertia: T) -> Option<T> {
-        if self.resistance == 0.0 || inertia == T::zero() {
+        let limited_current = self.esc_current_max > 0.0;
+        if (self.resistance == 0.0 && !limited_current) || inertia == T::zero() {
             return None;
         }
         let kv: T = convert(self.kv);
-        let current = (bus_voltage - w / kv) / convert(self.resistance);
+        let esc: T = convert(self.esc_current_max);
+        let current = if self.resistance == 0.0 {
+            esc
+        } else {
+            let by_voltage = (bus_voltage - w / kv) / convert(self.resistance);
+            if limited_current && esc < by_voltage {
+                esc
+            } else {
+                by_voltage
+            }
+        };
         let torque = (current - convert(self.no_load_current)) / kv;
         Some((torque - drag * w * w) / inertia)
     }
@@ -142,6 +167,7 @@ impl MotorElectrics {
             ("motor_resistance", self.resistance),
             ("motor_no_load_current", self.no_load_current),
             ("esc_efficiency", self.esc_efficiency),
+            ("esc_current_max", self.esc_current_max),
         ];
         if let Some(&(name, value)) = named.iter().find(|(_, v)| !v.is_finite()) {
             return Err(NotFinite { name, value });
@@ -149,7 +175,7 @@ impl MotorElectrics {
         if let Some(&(name, value)) = named.iter().find(|(_, v)| v.abs() > super::params::MAGNITUDE_MAX) {
             return Err(TooLarge { name, value });
         }
-        if let Some(&(name, value)) = named[..3].iter().find(|(_, v)| *v < 0.0) {
+        if let Some(&(name, value)) = named.iter().find(|(_, v)| *v < 0.0) {
             return Err(Negative { name, value });
         }
         if self.esc_efficiency <= 0.0 {
@@ -179,6 +205,7 @@ mod tests {
             resistance: 0.1,
             no_load_current: 0.5,
             esc_efficiency: 0.95,
+            esc_current_max: 0.0,
         }
     }
 

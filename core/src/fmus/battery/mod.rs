@@ -12,10 +12,12 @@
 //! communication point: it feeds through from the input, as the series
 //! resistance makes it.
 //!
-//! The cut-off flag latches: it turns 1 at the first communication point
-//! (or at initialization) at which the terminal voltage, at the current of
-//! the step just made, is below `cells * cutoff_voltage`, and stays 1, since
-//! the voltage recovering once the load drops does not recharge the pack.
+//! The cut-off flag latches: it turns 1 once the terminal voltage, at the
+//! current of each step just made, has been below `cells * cutoff_voltage`
+//! at the communication points of `cutoff_time` seconds in a row (at
+//! initialization, at rest, at once), and stays 1, since the voltage
+//! recovering once the load drops does not recharge the pack. The delay
+//! keeps a short sag under a peak load (a spin-up) from counting as empty.
 //! The model does not disconnect the load: it goes on delivering what is
 //! drawn.
 
@@ -169,6 +171,10 @@ pub const TYPHOON_H_4S: BatteryParams = BatteryParams {
     initial_state_of_charge: 1.0,
 };
 
+/// How long the voltage must stay below the cut-off by default (s):
+/// ArduPilot's `BATT_LOW_TIMER`.
+pub const DEFAULT_CUTOFF_TIME: f64 = 10.0;
+
 /// One battery instance.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BatteryPack {
@@ -176,7 +182,14 @@ pub struct BatteryPack {
     pub params: BatteryParams,
     /// The current drawn (input; A, positive discharging).
     pub current: f64,
+    /// How long the terminal voltage must stay below the cut-off before the
+    /// pack counts as cut off (s): a load's short sag (a spin-up) is not
+    /// the end of the pack, as ArduPilot's `BATT_LOW_TIMER` has it.
+    pub cutoff_time: f64,
     battery: Battery,
+    /// The first communication point of the run of them at which the
+    /// terminal voltage has been below the cut-off (s); None while it is not.
+    below_since: Option<f64>,
     cut_off: bool,
     time: f64,
 }
@@ -186,7 +199,9 @@ impl Default for BatteryPack {
         Self {
             params: TYPHOON_H_4S,
             current: 0.0,
+            cutoff_time: DEFAULT_CUTOFF_TIME,
             battery: Battery::new(TYPHOON_H_4S),
+            below_since: None,
             cut_off: false,
             time: 0.0,
         }
@@ -198,8 +213,17 @@ impl BatteryPack {
     /// state of charge, at rest. An error names the parameter.
     pub fn initialize(&mut self, start: f64) -> Result<(), String> {
         self.params.validate_naming_the_table(OCV_TABLE)?;
+        if !(self.cutoff_time.is_finite() && self.cutoff_time >= 0.0) {
+            return Err(format!(
+                "parameter cutoff_time = {} s is not finite and >= 0",
+                self.cutoff_time
+            ));
+        }
         self.battery = Battery::new(self.params);
+        // At rest the terminal voltage is the open-circuit one: a pack
+        // below the cut-off there is empty, with no sag to wait out.
         self.cut_off = self.battery.is_cut_off();
+        self.below_since = None;
         self.time = start;
         Ok(())
     }
@@ -210,8 +234,17 @@ impl BatteryPack {
         self.battery
             .step(self.current, h)
             .map_err(|e| format!("input {e}"))?;
-        self.cut_off |= self.battery.is_cut_off();
-        self.time = time + h;
+        let end = time + h;
+        self.below_since = if self.battery.is_cut_off() {
+            self.below_since.or(Some(end))
+        } else {
+            None
+        };
+        if let Some(since) = self.below_since {
+            // Times summed from steps may fall short of the delay by round-off.
+            self.cut_off |= end - since >= self.cutoff_time * (1.0 - 1e-12);
+        }
+        self.time = end;
         Ok(())
     }
 
@@ -254,6 +287,11 @@ impl SerializableModel for BatteryPack {
             ("rc_voltage", b.rc_voltage),
             ("energy_used", b.energy_used),
             ("the last step's current", b.current),
+            (
+                "the time the voltage fell below the cut-off",
+                self.below_since.unwrap_or(0.0),
+            ),
+            ("cutoff_time", self.cutoff_time),
         ] {
             if !value.is_finite() {
                 return Err(format!("{name} = {value} is not finite"));

@@ -106,8 +106,8 @@ fn variables() -> Vec<V> {
             "cut_off",
             105,
             "1",
-            "1 from the first communication point at which the terminal voltage per cell, at the current of the \
-             step just made, was below cutoff_voltage (latched), else 0; the load is not disconnected",
+            "1 once the terminal voltage per cell, at the current of each step just made, has stayed below \
+             cutoff_voltage for cutoff_time (latched), else 0; the load is not disconnected",
             |b| f64::from(u8::from(b.is_cut_off())),
         )
         .discrete(),
@@ -153,6 +153,16 @@ fn variables() -> Vec<V> {
             cutoff_voltage
         )
         .at_least(0.0),
+        V::parameter(
+            "cutoff_time",
+            206,
+            "s",
+            "How long the terminal voltage must stay below cutoff_voltage before cut_off (ArduPilot's \
+             BATT_LOW_TIMER); 0: at once",
+            |b| b.cutoff_time,
+            |b, x| b.cutoff_time = x,
+        )
+        .at_least(0.0),
         param!(
             "initial_state_of_charge",
             205,
@@ -175,7 +185,7 @@ fn variables() -> Vec<V> {
         ocv!(9, "10", "0.9", 219),
         ocv!(10, "11", "1", 220),
     ]);
-    debug_assert_eq!(v.len(), 15 + OCV_POINTS);
+    debug_assert_eq!(v.len(), 16 + OCV_POINTS);
     v
 }
 

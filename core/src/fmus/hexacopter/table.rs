@@ -764,6 +764,14 @@ fn airframe_parameters() -> Vec<V> {
             airframe.motor_electrics.esc_efficiency
         )
         .range(1e-3, 1.0),
+        param!(
+            "esc_current_max",
+            263,
+            "A",
+            "Most current an ESC gives its motor (it lowers the voltage to hold it); 0: no limit",
+            airframe.motor_electrics.esc_current_max
+        )
+        .at_least(0.0),
     ]
 }
 
