@@ -21,6 +21,22 @@ def cut_off_time(result):
     return float(result["time"][np.argmax(flag)]) if flag.any() else None
 
 
+def flight_metrics(t, cut_off, state_of_charge, current, thrust_available, weight):
+    """A study's energy metrics of one flight from its recorded arrays: the
+    endurance (the cut-off's time, s; inf without one), the hover's bus
+    current (A), the state of charge and the thrust available over the
+    weight at the cut-off (at the end without one)."""
+    hover = (t >= HOVER_WINDOW[0]) & (t <= HOVER_WINDOW[1])
+    flag = cut_off > 0.5
+    at = int(np.argmax(flag)) if flag.any() else len(t) - 1
+    return {
+        "endurance": float(t[at]) if flag.any() else float("inf"),
+        "hover_current": float(np.mean(current[hover])) if hover.any() else float("nan"),
+        "state_of_charge_at_cut_off": float(state_of_charge[at]),
+        "margin_at_cut_off": float(thrust_available[at] / weight),
+    }
+
+
 def summary(result, capacity, weight):
     """The endurance figures of a run: `capacity` of the pack (Ah), `weight`
     of the vehicle (N). Times in s, currents in A, energies in Wh."""

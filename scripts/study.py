@@ -65,6 +65,10 @@ from scenario import airframe, load  # noqa: E402
 RECORDED = ["x", "y", "z", "roll", "pitch", "yaw"]
 METRICS = ["final_position_error", "max_error_after_event", "max_tilt", "settling_time", "min_altitude",
            "heading_drift", "error_counted_from", "max_counted_error", "crashed", "success"]
+# A system with a battery also records the plant's electrics and the
+# battery's state, for the energy metrics (scripts/endurance.py).
+ENERGY_RECORDED = {"plant": ["bus_current", "thrust_available"], "battery": ["cut_off", "state_of_charge"]}
+ENERGY_METRICS = ["endurance", "hover_current", "state_of_charge_at_cut_off", "margin_at_cut_off"]
 
 
 @dataclass
@@ -89,7 +93,7 @@ class Study:
     loaded: object = field(default=None, repr=False, compare=False)
 
 
-KINDS = {"scale", "parameter", "wind_speed", "wind_direction", "lost_rotor", "loss_time", "outage_time",
+KINDS = {"scale", "offset", "parameter", "wind_speed", "wind_direction", "lost_rotor", "loss_time", "outage_time",
          "outage_duration"}
 DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"), "choice": ("values",),
                  "integer": ("low", "high")}
@@ -110,7 +114,8 @@ def check_samples(path, samples):
         keys = DISTRIBUTIONS.get(s.get("distribution"))
         if keys is None:
             raise ValueError(f"{path}: sample {name}: unknown distribution {s.get('distribution')!r}")
-        needed = [*keys, *{"scale": ["parameters"], "parameter": ["parameter"]}.get(s["kind"], [])]
+        needed = [*keys, *{"scale": ["parameters"], "offset": ["parameters"],
+                           "parameter": ["parameter"]}.get(s["kind"], [])]
         missing = [k for k in needed if k not in s]
         if missing:
             raise ValueError(f"{path}: sample {name}: missing {', '.join(missing)}")
@@ -204,6 +209,9 @@ def flight_plan(study, values, nominal):
         if s["kind"] == "scale":
             for p in s["parameters"]:
                 parameters[p] = parameters.get(p, nominal[p]) * values[name]
+        elif s["kind"] == "offset":
+            for p in s["parameters"]:
+                parameters[p] = parameters.get(p, nominal[p]) + values[name]
         elif s["kind"] == "parameter":
             parameters[s["parameter"]] = values[name]
     events = [dict(row) for row in scenario.set_points]
@@ -358,10 +366,15 @@ def metrics(study, t, r, event_time, target):
     return out
 
 
-def _row(index, values):
+def _row(index, values, energy=False):
     """The row of a flight before it flies: failed unless it finishes."""
     return {"run": index, **values, **{m: math.nan for m in METRICS[:-2]}, "crashed": False, "success": False,
-            "status": "ok", "message": ""}
+            **{m: math.nan for m in (ENERGY_METRICS if energy else [])}, "status": "ok", "message": ""}
+
+
+def has_battery(study):
+    """Whether the study's system has a battery, whose energy metrics its rows carry."""
+    return study.system is not None and "battery" in _system(study.system).components
 
 
 def fly(study, fmu_path, index, loop="ctypes"):
@@ -369,7 +382,8 @@ def fly(study, fmu_path, index, loop="ctypes"):
     metrics, status, message) and the seconds spent inside FMI calls; `loop`
     as in `simulate_scenario` (a system flight always goes through ctypes)."""
     values = draw(study, index)
-    row = _row(index, values)
+    energy = has_battery(study)
+    row = _row(index, values, energy)
     seconds = 0.0
     try:
         if study.system is None:
@@ -377,10 +391,26 @@ def fly(study, fmu_path, index, loop="ctypes"):
         else:
             times, out, event_time, target, seconds = simulate_system(study, values)
         row |= metrics(study, times, {n: out[:, i] for i, n in enumerate(RECORDED)}, event_time, target)
+        if energy:
+            row |= energy_metrics(study, values, times, out)
     except Exception as e:  # an FMU error or a value it refuses: a failed run, not a failed study
         row["status"] = "failed"
         row["message"] = "; ".join([*_logged(study, fmu_path), f"{type(e).__name__}: {e}"])
     return row, seconds
+
+
+def energy_metrics(study, values, times, out):
+    """The energy metrics of a flight of a system with a battery, from the
+    columns `simulate_system` records after the plant's `RECORDED` ones."""
+    import endurance
+    system = _system(study.system)
+    names = [f"{c}.{n}" for c, ns in ENERGY_RECORDED.items() for n in ns]
+    r = {n: out[:, len(RECORDED) + i] for i, n in enumerate(names)}
+    plant = system_plan(study, values, system)[0]["plant"]
+    nominal = system.components["plant"].nominal
+    weight = plant.get("mass", nominal["mass"]) * plant.get("g", nominal["g"])
+    return endurance.flight_metrics(times, r["battery.cut_off"], r["battery.state_of_charge"],
+                                    r["plant.bus_current"], r["plant.thrust_available"], weight)
 
 
 def _logged(study, fmu_path):
@@ -631,10 +661,11 @@ def system_plan(study, values, system):
     parameters = {c: dict(u.bindings) for c, u in system.components.items()}
     kinds = {study.samples[n]["kind"]: n for n in study.samples}
     for name, s in study.samples.items():
-        if s["kind"] == "scale":
+        if s["kind"] in ("scale", "offset"):
             for p in s["parameters"]:
                 c, v = _variable(system, p)
-                parameters[c][v] = parameters[c].get(v, system.components[c].nominal[v]) * values[name]
+                held = parameters[c].get(v, system.components[c].nominal[v])
+                parameters[c][v] = held * values[name] if s["kind"] == "scale" else held + values[name]
         elif s["kind"] == "parameter":
             c, v = _variable(system, s["parameter"])
             parameters[c][v] = values[name]
@@ -710,11 +741,16 @@ def simulate_system(study, values, recorded=RECORDED):
     for u in units:
         u.slave.exitInitializationMode()
     plant = system.components["plant"]
-    refs = (ctypes.c_uint * len(recorded))(*[plant.variables[n].valueReference for n in recorded])
-    buffer = (ctypes.c_double * len(recorded))()
-    view = np.frombuffer(buffer)
+    # (component, its value references, their buffer) of what each step records.
+    reads = [(plant, recorded)]
+    if "battery" in system.components:
+        reads[0] = (plant, [*recorded, *ENERGY_RECORDED["plant"]])
+        reads.append((system.components["battery"], ENERGY_RECORDED["battery"]))
+    reads = [(u, (ctypes.c_uint * len(names))(*[u.variables[n].valueReference for n in names]),
+              (ctypes.c_double * len(names))()) for u, names in reads]
+    view = np.frombuffer(reads[0][2]) if len(reads) == 1 else None
     steps, h = round(study.stop_time / study.step), study.step
-    out = np.empty((steps, len(recorded)))
+    out = np.empty((steps, sum(len(refs) for _, refs, _ in reads)))
     pending = sorted(events, key=lambda e: e[0])
     stepping = [(u.do_step, u.slave.component, u.name) for u in units]
     for k in range(steps):
@@ -725,8 +761,9 @@ def simulate_system(study, values, recorded=RECORDED):
         for do_step, component, name in stepping:
             _check(do_step(component, t, h, 1), f"{name}: fmi2DoStep at t = {t:g} s")
         _exchange(system.links)
-        _check(plant.get(plant.slave.component, refs, len(recorded), buffer), "plant: fmi2GetReal")
-        out[k] = view
+        for u, refs, buffer in reads:
+            _check(u.get(u.slave.component, refs, len(refs), buffer), f"{u.name}: fmi2GetReal")
+        out[k] = view if view is not None else np.concatenate([np.frombuffer(b) for _, _, b in reads])
     return (np.arange(steps) + 1) * h, out, event_time, target, time.perf_counter() - clock
 
 
@@ -861,6 +898,8 @@ def plot(table, study, out):
     fig.tight_layout()
     fig.savefig(out / "metrics_vs_samples.png", dpi=90)
     plt.close(fig)
+    if "endurance" in table.column_names:
+        plot_energy(table, study, out)
     fig, ax = plt.subplots(figsize=(6, 4))
     rate = success.mean() if len(success) else 0.0
     ax.bar(["held (within %.1f m)" % study.radius, "lost or crashed", "failed runs"],
@@ -868,6 +907,39 @@ def plot(table, study, out):
     ax.set(title=f"{study.title}: success rate {100 * rate:.1f} %", ylabel="flights")
     fig.tight_layout()
     fig.savefig(out / "success_rate.png", dpi=100)
+    plt.close(fig)
+
+
+def plot_energy(table, study, out):
+    """A study with a battery: the endurance, with the estimate capacity /
+    hover current beside it, the hover current and the thrust margin at the
+    cut-off against each drawn value (`endurance.png`)."""
+    import matplotlib.pyplot as plt
+    from endurance import SECONDS_PER_HOUR
+    capacity = float(_system(study.system).components["battery"].nominal["capacity"])
+    ok = np.array(table.column("status").to_pylist()) == "ok"
+    column = {n: np.array(table.column(n).to_pylist(), dtype=float)[ok]
+              for n in ["endurance", "hover_current", "margin_at_cut_off", *study.samples]}
+    drawn = sorted(study.samples)
+    fig, axes = plt.subplots(3, len(drawn), figsize=(6 * len(drawn), 9), squeeze=False, sharex="col")
+    for j, name in enumerate(drawn):
+        x = column[name]
+        order = np.argsort(x)
+        axes[0][j].plot(x[order], column["endurance"][order] / 60, "o-", ms=3, label="hover until the cut-off")
+        estimate = capacity / column["hover_current"] * SECONDS_PER_HOUR / 60
+        axes[0][j].plot(x[order], estimate[order], "--", label="capacity / hover current")
+        axes[0][j].set_ylabel("endurance (min)")
+        axes[0][j].legend(fontsize=8)
+        axes[1][j].plot(x[order], column["hover_current"][order], "o-", ms=3)
+        axes[1][j].set_ylabel("hover current (A)")
+        axes[2][j].plot(x[order], column["margin_at_cut_off"][order], "o-", ms=3)
+        axes[2][j].set_ylabel("thrust / weight at the cut-off")
+        axes[2][j].set_xlabel(name.replace("_", " "))
+        for ax in axes[:, j]:
+            ax.grid(True, alpha=0.3)
+    fig.suptitle(f"{study.title}: {int(ok.sum())} flights")
+    fig.tight_layout()
+    fig.savefig(out / "endurance.png", dpi=100)
     plt.close(fig)
 
 

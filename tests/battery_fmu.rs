@@ -13,9 +13,9 @@ use std::ptr::null_mut;
 
 const CAPACITY: f64 = 5.4; // Ah
 const CELLS: f64 = 4.0;
-const R0: f64 = 0.0469; // ohm
-const R1: f64 = 0.0294; // ohm
-const C1: f64 = 1117.0; // F
+const R0: f64 = TYPHOON_H_4S.series_resistance; // ohm
+const R1: f64 = TYPHOON_H_4S.rc_resistance; // ohm
+const C1: f64 = TYPHOON_H_4S.rc_capacitance; // F
 const TAU: f64 = R1 * C1;
 
 fn instance() -> Instance<BatteryPack> {
@@ -98,7 +98,7 @@ fn cell_voltage_integral(a: f64, b: f64) -> f64 {
 }
 
 #[test]
-fn the_preset_is_chen_and_rincon_moras_cell_scaled_to_the_typhoon_h_pack() {
+fn the_preset_is_chen_and_rincon_moras_cell_on_a_healthy_typhoon_h_pack() {
     let p = TYPHOON_H_4S;
     p.validate().unwrap();
     for (k, &e) in p.open_circuit_voltage.iter().enumerate() {
@@ -107,14 +107,17 @@ fn the_preset_is_chen_and_rincon_moras_cell_scaled_to_the_typhoon_h_pack() {
         // Rounded to 0.1 mV.
         assert!((e - fit).abs() <= 0.5e-4, "s = {s}: {e} against {fit}");
     }
-    let (r0, r1, c1) = (
-        0.07446 * 0.85 / 5.4 * 4.0,
-        0.04669 * 0.85 / 5.4 * 4.0,
-        703.6 * 5.4 / 0.85 / 4.0,
+    // 5 mOhm a cell, four in series; the RC pair in Chen and Rincon-Mora's
+    // proportion to it and with their time constant, to the rounding of
+    // the values given.
+    assert_eq!(p.series_resistance, 4.0 * 0.005);
+    let r1 = p.series_resistance * 0.04669 / 0.07446;
+    assert!((p.rc_resistance - r1).abs() < 0.5e-4, "{r1}");
+    let tau = 0.04669 * 703.6;
+    assert!(
+        (p.rc_resistance * p.rc_capacitance / tau - 1.0).abs() < 1e-3,
+        "{tau}"
     );
-    assert!((p.series_resistance - r0).abs() < 1e-4, "{r0}");
-    assert!((p.rc_resistance - r1).abs() < 1e-4, "{r1}");
-    assert!((p.rc_capacitance - c1).abs() < 0.5, "{c1}");
     assert_eq!((p.cells, p.capacity, p.cutoff_voltage), (4, 5.4, 3.3));
     // The energy of a full slow discharge, n Q times the mean of E: 81.6 Wh
     // against Yuneec's 79.9 Wh (14.8 V x 5.4 Ah), within 3 %.
@@ -405,8 +408,8 @@ fn the_table_has_one_input_and_the_voltage_feeds_through_from_it() {
 }
 
 /// A sag shorter than `cutoff_time` under a peak load (150 A for 5 s drops
-/// a full pack to 16.4 - 150 x 0.0469 - v = 9 V, below 13.2 V) is not a
-/// cut-off; the same load held past it is.
+/// a full pack to 16.4 - 150 x 0.020 - v = 13.1 V and below, under 13.2 V)
+/// is not a cut-off; the same load held past it is.
 #[test]
 fn a_short_sag_under_a_peak_load_is_no_cut_off() {
     let mut inst = initialized();

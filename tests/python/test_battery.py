@@ -12,7 +12,7 @@ from conftest import ROOT
 
 FMUS = ROOT / "target" / "fmu"
 ARCHIVES = {"fmi2": FMUS / "Battery.fmu", "fmi3": FMUS / "fmi3" / "Battery.fmu"}
-CAPACITY, CELLS, R0, R1, C1 = 5.4, 4, 0.0469, 0.0294, 1117.0
+CAPACITY, CELLS, R0, R1, C1 = 5.4, 4, 0.020, 0.0125, 2628.0
 TABLE = [2.654, 3.6746, 3.7250, 3.7477, 3.7729, 3.8034, 3.8411, 3.8880, 3.9460, 4.0170, 4.1029]
 
 
@@ -63,8 +63,8 @@ def test_the_cut_off_latches_10_s_after_the_voltage_falls_below_it_at_10_a():
     assert result["cut_off"][first] == 1.0 and np.all(result["cut_off"][first:] == 1.0)
     below = int(np.argmax(result["voltage"] < CELLS * 3.3))
     # tests/battery_fmu.rs solves the closed form: below 3.3 V per cell at
-    # 1784.62 s, and the flag rises cutoff_time = 10 s later.
-    assert abs(result["time"][below] - 1784.6) < 0.2, result["time"][below]
+    # 1805.48 s, and the flag rises cutoff_time = 10 s later.
+    assert abs(result["time"][below] - 1805.5) < 0.2, result["time"][below]
     assert abs(result["time"][first] - result["time"][below] - 10.0) < 0.1 + 1e-9
 
 

@@ -501,3 +501,43 @@ def test_the_throughput_bench_closes_its_clusters_quietly(fmu_path):
     assert "ctypes loop over fmpy loop, one worker" in done.stdout
     assert "speed-up of 2 workers over 1" in done.stdout
     assert len(re.findall(r"the FMU's own share of a flight, \w+ loop: [0-9.]+ ms", done.stdout)) == 2
+
+
+def test_a_payload_flight_of_the_energy_study_is_the_systems_run():
+    """studies/endurance_payload.toml with no payload flies systems/endurance.ssp
+    as libcosim does: the same cut-off, to the step, and the energy metrics
+    scripts/endurance.py takes from the master's run. A payload of 1 kg
+    (the `offset` kind adds it to the plant's mass, the controller keeps the
+    nominal one) draws more current and is cut off sooner."""
+    import closed_loop
+    import endurance
+    study = st.load_study(ROOT / "studies" / "endurance_payload.toml")
+    assert study.samples["payload"]["kind"] == "offset"
+    rows = {}
+    for payload in (0.0, 1.0):
+        times, out, _, _, _ = st.simulate_system(study, {"payload": payload})
+        rows[payload] = st.energy_metrics(study, {"payload": payload}, times, out)
+    reference = closed_loop.run("libcosim", study.system)
+    summary = endurance.summary(reference, reference["capacity"], reference["weight"])
+    assert rows[0.0]["endurance"] == summary["cut_off"]
+    # The bus current and the available thrust follow the bus voltage at
+    # once: the study reads them after a step's exchange, libcosim before,
+    # within one step's change of them (2e-5 A of 18 A a step here).
+    assert rows[0.0]["hover_current"] == pytest.approx(summary["hover_current"], rel=2e-6)
+    assert rows[0.0]["margin_at_cut_off"] == pytest.approx(summary["margin_at_cut_off"], rel=2e-6)
+    heavy, light = rows[1.0], rows[0.0]
+    assert heavy["hover_current"] > light["hover_current"] and heavy["endurance"] < light["endurance"]
+    # The margin at the cut-off is over the flight's own weight: 3.2 kg.
+    assert heavy["margin_at_cut_off"] < light["margin_at_cut_off"]
+
+
+def test_an_offset_adds_to_the_bound_value(tmp_path):
+    path = tmp_path / "offset.toml"
+    path.write_text('name = "offset"\ntitle = "Offset"\nsystem = "endurance"\nruns = 1\nseed = 0\n'
+                    '[samples.payload]\nkind = "offset"\nparameters = ["plant.mass"]\ndistribution = "choice"\n'
+                    'values = [0.5]\n')
+    study = st.load_study(path)
+    system = st._system(study.system)
+    parameters = st.system_plan(study, {"payload": 0.5}, system)[0]
+    assert parameters["plant"]["mass"] == 2.2 + 0.5
+    assert parameters["controller"]["mass"] == 2.2

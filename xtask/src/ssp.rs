@@ -53,7 +53,7 @@ const FLIGHT: Timing = Timing {
     stop: 30.0,
 };
 
-/// The endurance system's: a hover of 930 s, past the battery's cut-off, in
+/// The endurance system's: a hover of 1000 s, past the battery's cut-off, in
 /// steps of 5 ms, at each of which the controller samples. A fifth of the
 /// flight systems' steps per simulated second keeps a run through fmpy's
 /// Python master to a minute or so; at 10 ms the yaw loop, whose torque
@@ -61,7 +61,7 @@ const FLIGHT: Timing = Timing {
 /// a limit cycle against the ESCs' current limit and the vehicle falls.
 const ENDURANCE: Timing = Timing {
     step: 0.005,
-    stop: 930.0,
+    stop: 1000.0,
 };
 
 /// One component of a system: its name, FMU and parameter values.

@@ -147,16 +147,17 @@ pub const CAPABILITIES: &[Capability] = &[
 /// The Yuneec Typhoon H's flight battery: a 4S LiPo of 5400 mAh, 14.8 V
 /// nominal, 79.9 Wh (Yuneec's specification). Its cells are given the
 /// open-circuit curve and resistances of the polymer Li-ion cell of Chen and
-/// Rincon-Mora (IEEE Trans. Energy Conversion 21(2), 2006), scaled from
-/// their 850 mAh cell to 5.4 Ah and to four cells in series:
+/// Rincon-Mora (IEEE Trans. Energy Conversion 21(2), 2006), with the
+/// resistance of a healthy pack of this size:
 ///
 /// - `E(s) = -1.031 e^(-35 s) + 3.685 + 0.2156 s - 0.1178 s^2 + 0.3201 s^3`
 ///   (V) at `s = 0, 0.1, ..., 1`, to 0.1 mV;
-/// - `R_series = 0.07446 ohm` and the short RC pair's `R = 0.04669 ohm`,
-///   `C = 703.6 F` (their values at high state of charge) per cell, the
-///   resistances times 0.85 / 5.4, the capacitance times 5.4 / 0.85, then
-///   four in series (resistances times 4, the capacitance over 4):
-///   0.0469 ohm, 0.0294 ohm, 1117 F (a time constant of 32.8 s);
+/// - a series resistance of 5 mOhm a cell (healthy LiPo cells of 5 Ah read
+///   3 to 8 mOhm; Chen and Rincon-Mora's phone cell, scaled to 5.4 Ah,
+///   would be 11.7, a worn pack's), 0.020 ohm for four in series;
+/// - their short RC pair in proportion: `R_1 / R_0` = 0.04669 / 0.07446 and
+///   the time constant `R_1 C_1` = 0.04669 x 703.6 = 32.8 s, so 0.0125 ohm
+///   and 2628 F;
 /// - a cut-off of 3.3 V per cell, full at the start.
 pub const TYPHOON_H_4S: BatteryParams = BatteryParams {
     cells: 4,
@@ -164,9 +165,9 @@ pub const TYPHOON_H_4S: BatteryParams = BatteryParams {
     open_circuit_voltage: [
         2.654, 3.6746, 3.7250, 3.7477, 3.7729, 3.8034, 3.8411, 3.8880, 3.9460, 4.0170, 4.1029,
     ],
-    series_resistance: 0.0469,
-    rc_resistance: 0.0294,
-    rc_capacitance: 1117.0,
+    series_resistance: 0.020,
+    rc_resistance: 0.0125,
+    rc_capacitance: 2628.0,
     cutoff_voltage: 3.3,
     initial_state_of_charge: 1.0,
 };
