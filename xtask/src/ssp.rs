@@ -124,6 +124,19 @@ fn preset_table(name: &str, table: &str) -> Result<Vec<(String, toml::Value)>, S
     Ok(values.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
 }
 
+/// The (name, value) pairs with the names borrowed.
+fn borrowed(values: &[(String, toml::Value)]) -> Vec<(&str, toml::Value)> {
+    values.iter().map(|(k, v)| (k.as_str(), v.clone())).collect()
+}
+
+/// `first`, then `values`: the component's own settings ahead of the preset's.
+fn bound_before<'a>(
+    first: &[(&'a str, toml::Value)],
+    values: &[(&'a str, toml::Value)],
+) -> Vec<(&'a str, toml::Value)> {
+    first.iter().chain(values).cloned().collect()
+}
+
 /// `base` with each value of `overrides` in place of the one of its name,
 /// and those `base` does not name after it.
 fn overridden(
@@ -200,22 +213,19 @@ fn components(
     feedback: Feedback,
 ) -> Result<Vec<Component>, String> {
     let preset = airframe(preset)?;
-    let preset: Vec<(&str, toml::Value)> = preset.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
-    let plant_values: Vec<(&str, toml::Value)> = [("control_mode", toml::Value::Integer(0))]
-        .into_iter()
-        .chain(preset.iter().cloned())
-        .collect();
+    let preset = borrowed(&preset);
+    let plant_values = bound_before(&[("control_mode", toml::Value::Integer(0))], &preset);
     // The paper's section 4.2 set points, bound as the controller's inputs' start values.
-    let controller_values: Vec<(&str, toml::Value)> = [
-        ("control_mode", toml::Value::Integer(2)),
-        ("x_ref", toml::Value::Float(10.0)),
-        ("y_ref", toml::Value::Float(5.0)),
-        ("z_ref", toml::Value::Float(5.0)),
-        ("yaw_ref", toml::Value::Float(0.0)),
-    ]
-    .into_iter()
-    .chain(preset.iter().cloned())
-    .collect();
+    let controller_values = bound_before(
+        &[
+            ("control_mode", toml::Value::Integer(2)),
+            ("x_ref", toml::Value::Float(10.0)),
+            ("y_ref", toml::Value::Float(5.0)),
+            ("z_ref", toml::Value::Float(5.0)),
+            ("yaw_ref", toml::Value::Float(0.0)),
+        ],
+        &preset,
+    );
     let plant_outputs: Vec<&str> = match feedback {
         Feedback::TrueState => STATE.to_vec(),
         // The true state stays a connector (unconnected but the wind's
@@ -421,19 +431,16 @@ fn endurance_components() -> Result<Vec<Component>, String> {
         &airframe("typhoon_h480")?,
         &preset_table("typhoon_h480", "endurance")?,
     );
-    let values: Vec<(&str, toml::Value)> = values.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
-    let plant_values: Vec<(&str, toml::Value)> = [("control_mode", toml::Value::Integer(0))]
-        .into_iter()
-        .chain(values.iter().cloned())
-        .collect();
-    let controller_values: Vec<(&str, toml::Value)> = [
-        ("control_mode", toml::Value::Integer(2)),
-        ("z_ref", toml::Value::Float(5.0)),
-        ("control_period", toml::Value::Float(ENDURANCE.step)),
-    ]
-    .into_iter()
-    .chain(values.iter().cloned())
-    .collect();
+    let values = borrowed(&values);
+    let plant_values = bound_before(&[("control_mode", toml::Value::Integer(0))], &values);
+    let controller_values = bound_before(
+        &[
+            ("control_mode", toml::Value::Integer(2)),
+            ("z_ref", toml::Value::Float(5.0)),
+            ("control_period", toml::Value::Float(ENDURANCE.step)),
+        ],
+        &values,
+    );
     Ok(vec![
         Component {
             name: "plant",

@@ -24,6 +24,49 @@ impl Notice {
     }
 }
 
+/// Co-Simulation: the shared library is the whole FMU (every FMU here).
+pub const SHARED_LIBRARY_ONLY: Capability = flag(
+    "needsExecutionTool",
+    Interfaces::CoSimulation,
+    false,
+    "The shared library is the whole FMU.",
+);
+
+/// Co-Simulation: instances share no global state (every FMU here).
+pub const MANY_INSTANCES: Capability = flag(
+    "canBeInstantiatedOnlyOncePerProcess",
+    Interfaces::CoSimulation,
+    false,
+    "Instances share no global state.",
+);
+
+/// FMI 2.0 Co-Simulation: the importer's memory callbacks are never called.
+pub const NO_MEMORY_CALLBACKS: Capability = flag(
+    "canNotUseMemoryManagementFunctions",
+    Interfaces::CoSimulation,
+    true,
+    "The importer's memory callbacks are never called.",
+)
+.fmi2_only();
+
+/// FMI 2.0 Co-Simulation: `fmi2DoStep` computes the whole step before it returns.
+pub const SYNCHRONOUS_STEPS: Capability = flag(
+    "canRunAsynchronuously",
+    Interfaces::CoSimulation,
+    false,
+    "fmi2DoStep computes the whole step before it returns.",
+)
+.fmi2_only();
+
+/// FMI 3.0 Co-Simulation: scalar variables only.
+pub const SCALARS_ONLY: Capability = flag(
+    "providesPerElementDependencies",
+    Interfaces::CoSimulation,
+    false,
+    "Scalar variables only, no arrays.",
+)
+.fmi3_only();
+
 /// FMI 3.0: `fmi3DoStep` calls no intermediate update (every FMU here).
 pub const NO_INTERMEDIATE_UPDATE: Capability = flag(
     "providesIntermediateUpdate",
@@ -55,25 +98,9 @@ pub const NO_EARLY_RETURN_AFTER_UPDATE: Capability = flag(
 /// own and has no derivatives: the controller's and the wind field's, in FMI
 /// 2.0 and FMI 3.0.
 pub const SAMPLED_CO_SIMULATION: &[Capability] = &[
-    flag(
-        "needsExecutionTool",
-        Interfaces::CoSimulation,
-        false,
-        "The shared library is the whole FMU.",
-    ),
-    flag(
-        "canBeInstantiatedOnlyOncePerProcess",
-        Interfaces::CoSimulation,
-        false,
-        "Instances share no global state.",
-    ),
-    flag(
-        "canNotUseMemoryManagementFunctions",
-        Interfaces::CoSimulation,
-        true,
-        "The importer's memory callbacks are never called.",
-    )
-    .fmi2_only(),
+    SHARED_LIBRARY_ONLY,
+    MANY_INSTANCES,
+    NO_MEMORY_CALLBACKS,
     flag(
         "canGetAndSetFMUstate",
         Interfaces::CoSimulation,
@@ -106,13 +133,7 @@ pub const SAMPLED_CO_SIMULATION: &[Capability] = &[
     )
     .fmi2_only(),
     max_output_derivative_order(0, "No output derivatives."),
-    flag(
-        "canRunAsynchronuously",
-        Interfaces::CoSimulation,
-        false,
-        "fmi2DoStep computes the whole step before it returns.",
-    )
-    .fmi2_only(),
+    SYNCHRONOUS_STEPS,
     flag(
         "providesAdjointDerivatives",
         Interfaces::CoSimulation,
@@ -120,13 +141,7 @@ pub const SAMPLED_CO_SIMULATION: &[Capability] = &[
         "Sampled outputs: no adjoint derivatives either.",
     )
     .fmi3_only(),
-    flag(
-        "providesPerElementDependencies",
-        Interfaces::CoSimulation,
-        false,
-        "Scalar variables only, no arrays.",
-    )
-    .fmi3_only(),
+    SCALARS_ONLY,
     NO_INTERMEDIATE_UPDATE,
     NO_EARLY_RETURN,
     NO_EARLY_RETURN_AFTER_UPDATE,

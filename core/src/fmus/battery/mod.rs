@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::energy::{Battery, BatteryParams};
 use crate::fmi::fmu_state::SerializableModel;
+use crate::fmus;
 use crate::variables::{
     flag, max_output_derivative_order, Capability, DefaultExperiment, FmuInfo, Interfaces,
 };
@@ -52,25 +53,9 @@ pub const INFO: FmuInfo = FmuInfo {
 
 /// The battery FMU's capability flags, in FMI 2.0 and FMI 3.0.
 pub const CAPABILITIES: &[Capability] = &[
-    flag(
-        "needsExecutionTool",
-        Interfaces::CoSimulation,
-        false,
-        "The shared library is the whole FMU.",
-    ),
-    flag(
-        "canBeInstantiatedOnlyOncePerProcess",
-        Interfaces::CoSimulation,
-        false,
-        "Instances share no global state.",
-    ),
-    flag(
-        "canNotUseMemoryManagementFunctions",
-        Interfaces::CoSimulation,
-        true,
-        "The importer's memory callbacks are never called.",
-    )
-    .fmi2_only(),
+    fmus::SHARED_LIBRARY_ONLY,
+    fmus::MANY_INSTANCES,
+    fmus::NO_MEMORY_CALLBACKS,
     flag(
         "canGetAndSetFMUstate",
         Interfaces::CoSimulation,
@@ -104,13 +89,7 @@ pub const CAPABILITIES: &[Capability] = &[
     )
     .fmi2_only(),
     max_output_derivative_order(0, "No output derivatives."),
-    flag(
-        "canRunAsynchronuously",
-        Interfaces::CoSimulation,
-        false,
-        "fmi2DoStep computes the whole step before it returns.",
-    )
-    .fmi2_only(),
+    fmus::SYNCHRONOUS_STEPS,
     flag(
         "providesAdjointDerivatives",
         Interfaces::CoSimulation,
@@ -118,16 +97,10 @@ pub const CAPABILITIES: &[Capability] = &[
         "No adjoint derivatives either.",
     )
     .fmi3_only(),
-    flag(
-        "providesPerElementDependencies",
-        Interfaces::CoSimulation,
-        false,
-        "Scalar variables only, no arrays.",
-    )
-    .fmi3_only(),
-    crate::fmus::NO_INTERMEDIATE_UPDATE,
-    crate::fmus::NO_EARLY_RETURN,
-    crate::fmus::NO_EARLY_RETURN_AFTER_UPDATE,
+    fmus::SCALARS_ONLY,
+    fmus::NO_INTERMEDIATE_UPDATE,
+    fmus::NO_EARLY_RETURN,
+    fmus::NO_EARLY_RETURN_AFTER_UPDATE,
     flag(
         "hasEventMode",
         Interfaces::CoSimulation,

@@ -381,8 +381,6 @@ fn motor_states() -> Vec<V> {
     v
 }
 
-/// The Model Exchange event indicator as a variable, which FMI 3.0's
-/// `ModelStructure` refers to (FMI 2.0 only counts it).
 /// The motors' electrics, all 0 with an ideal supply (`motor_kv = 0`).
 fn electrics_outputs() -> Vec<V> {
     macro_rules! current {
@@ -443,6 +441,8 @@ fn electrics_outputs() -> Vec<V> {
     v
 }
 
+/// The Model Exchange event indicator as a variable, which FMI 3.0's
+/// `ModelStructure` refers to (FMI 2.0 only counts it).
 fn event_indicators() -> Vec<V> {
     vec![V::local(
         "ground_event_indicator",
