@@ -202,19 +202,24 @@ def bound(ssp, components, component, name):
     return float(next(v.start for v in md.modelVariables if v.name == name))
 
 
+def facts(ssp):
+    """What a system's runs are measured against: the controller's set point
+    (m), the plant's weight (N) and, with a battery, its capacity (Ah)."""
+    components, _, _, _ = read_system(ssp)
+    out = {"set_point": tuple(bound(ssp, components, "controller", n) for n in ("x_ref", "y_ref", "z_ref")),
+           "weight": bound(ssp, components, "plant", "mass") * bound(ssp, components, "plant", "g")}
+    if "battery" in components:
+        out["capacity"] = bound(ssp, components, "battery", "capacity")
+    return out
+
+
 def run(master, ssp, **options):
     """The master's run of the system: arrays of the plant's state after each
-    step, with the controller's set point, the plant's weight (N) and, with
-    a battery, its capacity (Ah). `options` go to the master (fmucontainer:
-    `fmi_version`)."""
+    step. `options` go to the master (fmucontainer: `fmi_version`)."""
     components, set_name, step, stop = read_system(ssp)
     started = time.perf_counter()
     result = globals()[f"run_{master}"](ssp, components, set_name, step, stop, **options)
     result["seconds"] = time.perf_counter() - started
-    result["set_point"] = tuple(bound(ssp, components, "controller", n) for n in ("x_ref", "y_ref", "z_ref"))
-    result["weight"] = bound(ssp, components, "plant", "mass") * bound(ssp, components, "plant", "g")
-    if "battery" in components:
-        result["capacity"] = bound(ssp, components, "battery", "capacity")
     return result
 
 
@@ -229,14 +234,15 @@ def internal_reference(fmu, stop, step):
     return {"time": r["time"][1:], **{n: r[n][1:] for n in RECORDED}}
 
 
-def write_results(result, master, out):
+def write_results(result, master, out, system):
+    """The table and plots of a run; `system` the system's `facts`."""
     sys.path.insert(0, str(pathlib.Path(__file__).parent))
     import matplotlib
     matplotlib.use("Agg")
     from simulate import plot_error, plot_tracking, plot_trajectory, DEG
     out.mkdir(parents=True, exist_ok=True)
     n = len(result["time"])
-    target = result["set_point"]
+    target = system["set_point"]
     table = {"time": result["time"], **{k: result[k] for k in RECORDED},
              "x_ref": np.full(n, target[0]), "y_ref": np.full(n, target[1]), "z_ref": np.full(n, target[2])}
     names = list(table)
@@ -252,7 +258,7 @@ def write_results(result, master, out):
         plot_estimate(result, out / "estimate.png", f"Closed loop on estimates through {master}")
     if "battery.voltage" in result:
         import endurance
-        endurance.plot(result, out / "energy.png", f"Hover until the cut-off through {master}", result["weight"])
+        endurance.plot(result, out / "energy.png", f"Hover until the cut-off through {master}", system["weight"])
 
 
 def estimation_error(result):
@@ -303,9 +309,10 @@ def main():
     args = parser.parse_args()
     result = run(args.master, args.ssp)
     out = pathlib.Path(args.out) / f"{pathlib.Path(args.ssp).stem}_{args.master}"
-    write_results(result, args.master, out)
+    system = facts(args.ssp)
+    write_results(result, args.master, out, system)
     i = np.argmin(np.abs(result["time"] - 20.0))
-    d = np.sqrt(sum((result[n][i] - x) ** 2 for n, x in zip("xyz", result["set_point"])))
+    d = np.sqrt(sum((result[n][i] - x) ** 2 for n, x in zip("xyz", system["set_point"])))
     print(f"{args.ssp} through {args.master}: {result['time'][-1]:.3f} s simulated in {result['seconds']:.2f} s; "
           f"{d:.4f} m from the set point at 20 s; wrote {out}/")
     if "estimate.x" in result:
@@ -315,7 +322,7 @@ def main():
               f"attitude {np.degrees(rms[2]):.2f} deg")
     if "battery.voltage" in result:
         import endurance
-        print("\n".join(endurance.report(endurance.summary(result, result["capacity"], result["weight"]))))
+        print("\n".join(endurance.report(endurance.summary(result, system["capacity"], system["weight"]))))
 
 
 if __name__ == "__main__":

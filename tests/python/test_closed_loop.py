@@ -157,7 +157,7 @@ def test_the_windy_system_is_flown_and_its_error_reported(tmp_path):
     plot. Turbulence keeps the vehicle moving: a bound, not a band."""
     with contextlib.redirect_stdout(io.StringIO()):
         r = cl.run("libcosim", SYSTEMS / "closed_loop_windy.ssp")
-        cl.write_results(r, "libcosim", tmp_path)
+        cl.write_results(r, "libcosim", tmp_path, cl.facts(SYSTEMS / "closed_loop_windy.ssp"))
     late = r["time"] >= 20.0
     d = distance(r)[late]
     rms, worst = np.sqrt(np.mean(d ** 2)), d.max()

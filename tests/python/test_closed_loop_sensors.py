@@ -88,5 +88,5 @@ def test_masters_of_the_same_algorithm_agree(runs):
 
 
 def test_the_estimate_is_plotted(runs, tmp_path):
-    cl.write_results(runs["libcosim"], "libcosim", tmp_path)
+    cl.write_results(runs["libcosim"], "libcosim", tmp_path, cl.facts(SYSTEM))
     assert (tmp_path / "estimate.png").stat().st_size > 20_000

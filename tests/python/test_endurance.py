@@ -34,6 +34,12 @@ EXACT = ["libcosim", "ecos", "fmucontainer"]
 
 
 @pytest.fixture(scope="module")
+def weight():
+    """The vehicle's weight (N), as the system binds it."""
+    return cl.facts(SYSTEM)["weight"]
+
+
+@pytest.fixture(scope="module")
 def runs():
     """Every master's run of the system (the libraries log to stdout)."""
     out = {}
@@ -59,13 +65,13 @@ def test_the_system_couples_the_battery_to_the_bus():
 
 
 @pytest.mark.parametrize("master", cl.MASTERS)
-def test_every_master_hovers_until_the_cut_off(runs, master):
+def test_every_master_hovers_until_the_cut_off(runs, weight, master):
     """At 5 m within 1 mm from 20 s to the end, the cut-off within the
     run, every row finite."""
     r = runs[master]
     for key in ["z", "bus_current", "battery.voltage", "battery.state_of_charge", "thrust_available"]:
         assert np.all(np.isfinite(r[key])), key
-    s = endurance.summary(r, CAPACITY, r["weight"])
+    s = endurance.summary(r, CAPACITY, weight)
     assert s["altitude_error"] < 1e-3, s["altitude_error"]
     assert s["cut_off"] is not None and 600.0 < s["cut_off"] < r["time"][-1]
 
@@ -102,7 +108,7 @@ def test_the_charge_drawn_is_the_integral_of_the_bus_current(runs, master):
 
 
 @pytest.mark.parametrize("master", cl.MASTERS)
-def test_the_thrust_margin_shrinks_as_the_voltage_falls(runs, master):
+def test_the_thrust_margin_shrinks_as_the_voltage_falls(runs, weight, master):
     """At first the ESCs' 20 A limit sets the rotors' top speed,
     sqrt((I_max - I_0) / (K_v C_tau)): thrust over weight 3.39. Once the
     sagging bus reaches less, the margin falls with it: lower at the cut-off,
@@ -111,20 +117,20 @@ def test_the_thrust_margin_shrinks_as_the_voltage_falls(runs, master):
     a = AIRFRAME
     top = np.sqrt((a["esc_current_max"] - a["motor_no_load_current"]) / (a["motor_kv"] * a["C_tau"]))
     ceiling = 6 * a["C_T"] * top * top / (a["mass"] * a["g"])
-    s = endurance.summary(r, CAPACITY, r["weight"])
+    s = endurance.summary(r, CAPACITY, weight)
     assert abs(s["margin_start"] - ceiling) < 1e-9 * ceiling, (s["margin_start"], ceiling)
     assert s["margin_start"] > s["margin_at_cut_off"] > s["margin_end"] > 1.0
     margin = r["thrust_available"][r["time"] >= 30.0]
     assert np.all(np.diff(margin) <= 1e-9), "the margin never grows back in a hover"
 
 
-def test_the_hover_ends_before_capacity_over_current(runs):
+def test_the_hover_ends_before_capacity_over_current(runs, weight):
     """The estimate capacity / hover current is longer than the hover: the
     cut-off comes with charge left (the voltage under load reaches 3.3 V a
     cell while the open-circuit voltage is higher), and the current rises as
     the voltage falls (the hover's power is constant). The two together give
     the hover's length: the charge drawn over the mean current."""
-    s = endurance.summary(runs["libcosim"], CAPACITY, runs["libcosim"]["weight"])
+    s = endurance.summary(runs["libcosim"], CAPACITY, weight)
     assert s["cut_off"] < s["estimate"]
     assert s["state_of_charge_at_cut_off"] > 0.05
     assert s["current_at_cut_off"] > s["hover_current"]

@@ -518,7 +518,8 @@ def test_a_payload_flight_of_the_energy_study_is_the_systems_run():
         times, out, _, _, _ = st.simulate_system(study, {"payload": payload})
         rows[payload] = st.energy_metrics(study, {"payload": payload}, times, out)
     reference = closed_loop.run("libcosim", study.system)
-    summary = endurance.summary(reference, reference["capacity"], reference["weight"])
+    system = closed_loop.facts(study.system)
+    summary = endurance.summary(reference, system["capacity"], system["weight"])
     assert rows[0.0]["endurance"] == summary["cut_off"]
     # The bus current and the available thrust follow the bus voltage at
     # once: the study reads them after a step's exchange, libcosim before,
