@@ -3,6 +3,10 @@ current discharges the preset pack as the closed form says, the voltage
 sags by I R0 at once and by the RC pair's step response after, and the
 cut-off latches; bad values are refused by the importer's calls."""
 
+import json
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
@@ -74,13 +78,26 @@ def test_the_cut_off_latches_10_s_after_the_voltage_falls_below_it_at_10_a():
     ("open_circuit_voltage_cell[3]", 3.6, "open_circuit_voltage_cell[3] = 3.6 V is not above"),
 ])
 def test_bad_parameters_are_refused_naming_them(version, name, value, why):
-    messages = []
-
-    def logger(*args):
-        # FMI 2.0's logger has five arguments, FMI 3.0's four: the message last.
-        messages.append(args[-1].decode() if isinstance(args[-1], bytes) else str(args[-1]))
-
-    with pytest.raises(Exception):
-        simulate_fmu(str(ARCHIVES[version]), stop_time=1.0, start_values={name: value}, debug_logging=True,
-                     logger=logger)
+    # In a process of its own: a simulate_fmu that raises leaves fmpy's
+    # logger callback behind, and an FMU instantiated after it in the same
+    # process crashed (fmucontainer's, in test_closed_loop_sensors.py, run
+    # after this file by the same pytest worker).
+    script = f"""
+import json
+from fmpy import simulate_fmu
+messages = []
+def logger(*args):
+    # FMI 2.0's logger has five arguments, FMI 3.0's four: the message last.
+    messages.append(args[-1].decode() if isinstance(args[-1], bytes) else str(args[-1]))
+try:
+    simulate_fmu({str(ARCHIVES[version])!r}, stop_time=1.0, start_values={{{name!r}: {value!r}}}, debug_logging=True,
+                 logger=logger)
+    raised = False
+except Exception:
+    raised = True
+print(json.dumps([raised, messages]))
+"""
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
+    raised, messages = json.loads(run.stdout.strip().splitlines()[-1])
+    assert raised
     assert any(why in m for m in messages), messages
